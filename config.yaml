@@ -1,0 +1,89 @@
+# primsel study configuration.
+# Every parameter a rule uses is read from here (through the rule's params:), so changing
+# a value reruns exactly the jobs it affects.  Defaults are the paper's values
+# (Poffald, Zhang, Hauser, "Learning problem space metrics for motion primitive selection").
+# The schema in workflow/schemas/config.schema.yaml checks this file before any job runs.
+# Override with `--configfile my.yaml` (recommended) or `--config key=value`.
+
+# Near/far split of training edges (paper III.D): x is near p_j when
+# cost(x, p_j) <= (1 + eps) * best cost of x among its edges.
+near_far:
+  eps: 0.1
+
+# Which of the eight learners run (any subset, any order).
+learners:
+  - random
+  - euclidean
+  - direct_global
+  - covariance_local
+  - kissme_global
+  - kissme_local
+  - lmnn_global
+  - lmnn_local
+
+# Hyper-parameters per learner (constructor arguments of primsel.learners.*).
+learner_params:
+  random:
+    random_state: 0         # seed of the random selection
+  euclidean: {}
+  covariance_local:
+    reg: 0.1                # lambda in M^j = (A_j + lambda I)^-1 (paper III.E)
+  kissme_global:
+    reg: 0.1                # lambda added to both second moments before inversion
+  kissme_local:
+    reg: 0.1
+  lmnn_global:
+    mu: 0.5                 # pull/push trade-off of eq. (15)
+    margin: 1.0             # unit margin of eq. (12)
+    normalize: pairs        # divide eq. (15) by the number of near pairs (same minimiser)
+    lr: 0.1                 # first step, relative to ||M0||_F (then adaptive)
+    max_iter: 200           # projected-gradient iterations at most
+    tol: 1.0e-5             # stop when 10 steps gain less than tol * 10 * initial loss
+  lmnn_local:
+    mu: 0.5
+    margin: 1.0
+    normalize: pairs
+    lr: 0.1
+    max_iter: 150
+    tol: 1.0e-5
+  direct_global:
+    margin: 1.0             # margin of the cost-weighted surrogate of eq. (17)
+    reg: 0.0                # Frobenius penalty on M
+    lr: 0.1
+    max_iter: 200
+    tol: 1.0e-5
+
+# Synthetic study (paper V.A, Tables I and II).
+synthetic:
+  # Replicates: every table cell is the mean ± std over these seeds.
+  seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+  n_primitives: 10          # k
+  dim: 10                   # relevant dimensions before the warp
+  # One entry per dataset: warp power alpha (eq. 18), irrelevant U[0,1] dimensions
+  # (eq. 19), training/test points, and the fraction of training edges kept.
+  datasets:
+    basic:     {alpha: 2.0, noise_dims: 0, n_train: 1000, n_test: 100, edge_fraction: 1.0}
+    high_warp: {alpha: 5.0, noise_dims: 0, n_train: 1000, n_test: 100, edge_fraction: 1.0}
+    noisy:     {alpha: 2.0, noise_dims: 3, n_train: 1000, n_test: 100, edge_fraction: 1.0}
+    # Table II ablations, all on Noisy.
+    x10:       {alpha: 2.0, noise_dims: 3, n_train: 10000, n_test: 1000, edge_fraction: 1.0}
+    baseline:  {alpha: 2.0, noise_dims: 3, n_train: 1000, n_test: 1000, edge_fraction: 1.0}
+    div10:     {alpha: 2.0, noise_dims: 3, n_train: 100, n_test: 1000, edge_fraction: 1.0}
+    edges20:   {alpha: 2.0, noise_dims: 3, n_train: 1000, n_test: 1000, edge_fraction: 0.2}
+    edges5:    {alpha: 2.0, noise_dims: 3, n_train: 1000, n_test: 1000, edge_fraction: 0.05}
+  # Which datasets form which table (columns in this order).
+  tables:
+    table1_synthetic: [basic, high_warp, noisy]
+    table2_ablation: [x10, baseline, div10, edges20, edges5]
+
+# Figure 1: a 5-primitive dataset in 2 relevant + 1 irrelevant dimension.
+figure1:
+  seed: 0
+  n_primitives: 5
+  alpha: 2.0
+  noise_dims: 1
+  n_train: 1000
+  n_test: 1000
+  grid: 200                 # pixels per side of each panel
+  noise_value: 0.5          # value of the irrelevant coordinate on the drawn plane
+  learners: [euclidean, direct_global, kissme_local, lmnn_global, lmnn_local]

@@ -1,0 +1,290 @@
+"""Common API of the primitive selectors (scikit-learn-like).
+
+A selector is fitted on
+
+* ``primitives``: (k, d) primitive feature vectors p_j,
+* ``X``: (n, d) training problem features x_i,
+* ``cost``: (n, k) adaptation costs c(j, x_i), NaN where the edge (x_i, p_j) is not
+  in the training set D,
+* ``eps`` (or a precomputed :class:`~primsel.nearfar.NearFarSplit`),
+
+and then answers ``distances(X) -> (n, k)`` and ``select(X) -> (n,)`` (eq. 5 / eq. 8:
+the primitive with the smallest learned distance).  Global selectors hold one PSD
+matrix ``M_`` and a linear map ``L_`` with M = L^T L, so that selection is a Euclidean
+nearest-neighbour query of the mapped problem among the mapped primitives (a k-d tree).
+Local selectors hold one PSD matrix per primitive, ``Ms_`` of shape (k, d, d).
+
+Hyper-parameters are constructor arguments; fitted state ends in ``_``; nothing is
+global.  ``fit_report_`` records what happened during the fit (iterations, the loss
+trace, and every degenerate case that fell back, with counts) so the workflow can
+report it.
+"""
+
+from __future__ import annotations
+
+import inspect
+import json
+import logging
+from typing import ClassVar
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from primsel.io import save_npz
+from primsel.nearfar import NearFarSplit, near_far_split
+
+log = logging.getLogger(__name__)
+
+
+# --------------------------------------------------------------------------- helpers
+
+
+def psd_project(M: np.ndarray) -> np.ndarray:
+    """The closest (Frobenius) symmetric PSD matrix to ``M``: clip negative eigenvalues."""
+    M = np.asarray(M, dtype=float)
+    S = 0.5 * (M + M.T)
+    w, V = np.linalg.eigh(S)
+    w = np.clip(w, 0.0, None)
+    return (V * w) @ V.T
+
+
+def psd_factor(M: np.ndarray, rtol: float = 1e-12) -> np.ndarray:
+    """A map L with L^T L = M for symmetric PSD ``M`` (rows for the non-zero eigenvalues).
+
+    Returned with shape (r, d), r = numerical rank, at least one row (a zero row when
+    M = 0, so that the mapped space is never empty).
+    """
+    w, V = np.linalg.eigh(0.5 * (M + M.T))
+    keep = w > rtol * max(w.max(initial=0.0), 1e-300)
+    if not keep.any():
+        return np.zeros((1, M.shape[0]))
+    return (V[:, keep] * np.sqrt(w[keep])).T[::-1].copy()
+
+
+def sq_mahalanobis_to_primitives(X: np.ndarray, P: np.ndarray, L: np.ndarray) -> np.ndarray:
+    """(n, k) squared distances ||L (x_i - p_j)||^2 under one global map ``L``."""
+    XL, PL = X @ L.T, P @ L.T
+    D = (XL * XL).sum(1)[:, None] + (PL * PL).sum(1)[None, :] - 2.0 * XL @ PL.T
+    return np.maximum(D, 0.0)
+
+
+def sq_local_distances(X: np.ndarray, P: np.ndarray, Ms: np.ndarray) -> np.ndarray:
+    """(n, k) squared distances (x_i - p_j)^T M^j (x_i - p_j), one metric per primitive."""
+    n, k = X.shape[0], P.shape[0]
+    D = np.empty((n, k))
+    for j in range(k):  # k matrix products, each vectorised over all points
+        V = X - P[j]
+        D[:, j] = np.einsum("nd,nd->n", V @ Ms[j], V)
+    return np.maximum(D, 0.0)
+
+
+def check_features(X, d: int | None = None, name: str = "X") -> np.ndarray:
+    X = np.asarray(X, dtype=float)
+    if X.ndim != 2:
+        raise ValueError(f"{name} must be a 2-D array (n, d), got shape {X.shape}")
+    if d is not None and X.shape[1] != d:
+        raise ValueError(f"{name} has {X.shape[1]} features, the selector was fitted on {d}")
+    if not np.isfinite(X).all():
+        raise ValueError(f"{name} contains NaN or infinite values")
+    return X
+
+
+def check_fit_inputs(primitives, X, cost):
+    P = check_features(primitives, name="primitives")
+    X = check_features(X, d=P.shape[1], name="X")
+    cost = np.asarray(cost, dtype=float)
+    if cost.shape != (X.shape[0], P.shape[0]):
+        raise ValueError(
+            f"cost must have shape (n_points, n_primitives) = {(X.shape[0], P.shape[0])}, "
+            f"got {cost.shape}"
+        )
+    if np.isinf(cost).any():
+        raise ValueError("cost contains infinite values; use NaN for a missing edge")
+    if P.shape[0] < 1:
+        raise ValueError("at least one primitive is needed")
+    return P, X, cost
+
+
+# --------------------------------------------------------------------------- base classes
+
+
+class PrimitiveSelector:
+    """Base class: fit / distances / select / save / load."""
+
+    name: ClassVar[str] = "base"
+    kind: ClassVar[str] = "none"  # "global", "local" or "none"
+
+    # ---- parameters (scikit-learn convention: the constructor's keyword arguments)
+    @classmethod
+    def _param_names(cls) -> list[str]:
+        sig = inspect.signature(cls.__init__)
+        return [p for p in sig.parameters if p != "self"]
+
+    def get_params(self) -> dict:
+        return {p: getattr(self, p) for p in self._param_names()}
+
+    def __repr__(self) -> str:
+        args = ", ".join(f"{k}={v!r}" for k, v in self.get_params().items())
+        return f"{type(self).__name__}({args})"
+
+    # ---- fitting
+    def fit(self, primitives, X, cost, eps: float = 0.1, split: NearFarSplit | None = None):
+        """Fit on primitives (k, d), points X (n, d), edge costs (n, k) with NaN = no edge.
+
+        ``split`` is the near/far split of ``cost``; computed with ``eps`` when not given
+        (the workflow computes it once in its own rule and passes it in).
+        """
+        P, X, cost = check_fit_inputs(primitives, X, cost)
+        if split is None:
+            split = near_far_split(cost, eps)
+        elif split.near.shape != cost.shape:
+            raise ValueError(f"split has shape {split.near.shape}, but cost has shape {cost.shape}")
+        self.primitives_ = P
+        self.n_features_in_ = P.shape[1]
+        self.n_primitives_ = P.shape[0]
+        self.fit_report_ = {"learner": self.name, "warnings": [], **split.summary()}
+        self._fit(P, X, cost, split)
+        self._after_fit()
+        return self
+
+    def _fit(self, P, X, cost, split) -> None:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _after_fit(self) -> None:
+        """Hook run after fitting and after loading (e.g. build search structures)."""
+
+    def _warn(self, key: str, count: int, message: str) -> None:
+        """Record a degenerate case that fell back: counted in fit_report_, logged once."""
+        if count <= 0:
+            return
+        self.fit_report_[key] = self.fit_report_.get(key, 0) + int(count)
+        self.fit_report_["warnings"].append(message)
+        log.warning("%s: %s", self.name, message)
+
+    def _check_fitted(self) -> None:
+        if not hasattr(self, "primitives_"):
+            raise RuntimeError(f"{type(self).__name__} is not fitted; call fit() first")
+
+    # ---- prediction
+    def distances(self, X) -> np.ndarray:
+        """(n, k) learned distances from each problem to each primitive."""
+        self._check_fitted()
+        return self._distances(check_features(X, d=self.n_features_in_))
+
+    def _distances(self, X) -> np.ndarray:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def select(self, X) -> np.ndarray:
+        """(n,) index of the selected primitive per problem (nearest under the metric)."""
+        return np.argmin(self.distances(X), axis=1)
+
+    def select_topk(self, X, n: int) -> np.ndarray:
+        """(n_points, n) primitive indices in order of increasing learned distance."""
+        D = self.distances(X)
+        n = min(int(n), D.shape[1])
+        return np.argsort(D, axis=1, kind="stable")[:, :n]
+
+    # ---- persistence
+    def _state(self) -> dict[str, np.ndarray]:
+        return {}
+
+    def _set_state(self, state: dict[str, np.ndarray]) -> None:
+        pass
+
+    def save(self, path) -> None:
+        """Save parameters and fitted state to an ``.npz`` file."""
+        self._check_fitted()
+        meta = {
+            "learner": self.name,
+            "params": self.get_params(),
+            "fit_report": self.fit_report_,
+        }
+        save_npz(
+            path,
+            __meta__=np.array(json.dumps(meta, default=_json_default, sort_keys=True)),
+            primitives=self.primitives_,
+            **self._state(),
+        )
+
+    @classmethod
+    def load(cls, path) -> PrimitiveSelector:
+        """Load a selector saved with :meth:`save` (of this class or, from the base, any)."""
+        from primsel.learners import LEARNERS
+
+        with np.load(path, allow_pickle=False) as z:
+            meta = json.loads(str(z["__meta__"]))
+            arrays = {k: z[k] for k in z.files if k != "__meta__"}
+        klass = LEARNERS[meta["learner"]]
+        if cls is not PrimitiveSelector and not issubclass(klass, cls):
+            raise TypeError(f"{path} holds a {klass.__name__}, not a {cls.__name__}")
+        obj = klass(**meta["params"])
+        obj.primitives_ = arrays.pop("primitives")
+        obj.n_features_in_ = obj.primitives_.shape[1]
+        obj.n_primitives_ = obj.primitives_.shape[0]
+        obj.fit_report_ = meta["fit_report"]
+        obj._set_state(arrays)
+        obj._after_fit()
+        return obj
+
+
+def _json_default(o):
+    if isinstance(o, np.integer):
+        return int(o)
+    if isinstance(o, np.floating):
+        return float(o)
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
+
+
+class GlobalMetricSelector(PrimitiveSelector):
+    """One PSD matrix ``M_`` for the whole problem space; selection by k-d tree."""
+
+    kind = "global"
+
+    def _set_metric(self, M: np.ndarray) -> None:
+        self.M_ = psd_project(M)
+
+    @property
+    def L_(self) -> np.ndarray:
+        """Linear map with M = L^T L (rows for the non-zero eigenvalues of M)."""
+        self._check_fitted()
+        return self._L
+
+    def transform(self, X) -> np.ndarray:
+        """Map problems into the space where the learned metric is Euclidean."""
+        return check_features(X, d=self.n_features_in_) @ self.L_.T
+
+    def _after_fit(self) -> None:
+        self._L = psd_factor(self.M_)
+        self._tree = cKDTree(self.primitives_ @ self._L.T)
+
+    def _distances(self, X) -> np.ndarray:
+        return sq_mahalanobis_to_primitives(X, self.primitives_, self._L)
+
+    def select(self, X) -> np.ndarray:
+        # A nearest-neighbour query in the mapped space: what a motion library does online.
+        self._check_fitted()
+        _, idx = self._tree.query(self.transform(X), k=1)
+        return np.asarray(idx, dtype=np.int64).reshape(-1)
+
+    def _state(self):
+        return {"M": self.M_}
+
+    def _set_state(self, state):
+        self.M_ = state["M"]
+
+
+class LocalMetricSelector(PrimitiveSelector):
+    """One PSD matrix per primitive, ``Ms_`` (k, d, d); selection by eq. (8)."""
+
+    kind = "local"
+
+    def _distances(self, X) -> np.ndarray:
+        return sq_local_distances(X, self.primitives_, self.Ms_)
+
+    def _state(self):
+        return {"Ms": self.Ms_}
+
+    def _set_state(self, state):
+        self.Ms_ = state["Ms"]

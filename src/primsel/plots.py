@@ -1,0 +1,88 @@
+"""Figures of the study (matplotlib, headless, byte-stable: no timestamps)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+from matplotlib.colors import ListedColormap  # noqa: E402
+
+from primsel.tables import DATASET_LABELS, LEARNER_LABELS  # noqa: E402
+
+
+def save_figure(fig, png_path, pdf_path=None) -> None:
+    """Write PNG (and PDF) without creation dates so reruns give identical files."""
+    Path(png_path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(png_path, dpi=150, metadata={"Software": None})
+    if pdf_path is not None:
+        fig.savefig(pdf_path, metadata={"CreationDate": None, "ModDate": None, "Producer": None})
+    plt.close(fig)
+
+
+def plot_selection_panels(panels: list[dict], primitives_xy: np.ndarray, extent, png, pdf=None):
+    """Figure 1: one panel per selector, the relevant plane coloured by the selected primitive.
+
+    ``panels`` hold ``title`` and ``labels`` (an (ny, nx) image of primitive indices).
+    """
+    k = primitives_xy.shape[0]
+    cmap = ListedColormap(plt.get_cmap("tab10").colors[:k])
+    ncols = 3
+    nrows = int(np.ceil(len(panels) / ncols))
+    fig, axes = plt.subplots(nrows, ncols, figsize=(3.2 * ncols, 3.2 * nrows), squeeze=False)
+    for ax, panel in zip(axes.flat, panels, strict=False):
+        ax.imshow(
+            panel["labels"],
+            origin="lower",
+            extent=extent,
+            cmap=cmap,
+            vmin=-0.5,
+            vmax=k - 0.5,
+            interpolation="nearest",
+        )
+        ax.scatter(primitives_xy[:, 0], primitives_xy[:, 1], c="k", marker="*", s=80)
+        ax.scatter(
+            primitives_xy[:, 0], primitives_xy[:, 1], c=range(k), cmap=cmap, marker="*", s=25
+        )
+        ax.set_title(panel["title"], fontsize=9)
+        ax.set_xticks([])
+        ax.set_yticks([])
+    for ax in list(axes.flat)[len(panels) :]:
+        ax.axis("off")
+    fig.tight_layout()
+    save_figure(fig, png, pdf)
+
+
+def plot_loss_bars(tables: dict[str, pd.DataFrame], png, pdf=None, metric="test_loss"):
+    """Grouped bars (learners within datasets) with ±std error bars, one panel per table."""
+    fig, axes = plt.subplots(
+        1, len(tables), figsize=(6.5 * len(tables), 4.0), squeeze=False, sharey=False
+    )
+    for ax, (title, df) in zip(axes.flat, tables.items(), strict=True):
+        datasets = list(dict.fromkeys(df["dataset"]))
+        learners = list(dict.fromkeys(df["learner"]))
+        width = 0.8 / max(len(learners), 1)
+        x = np.arange(len(datasets))
+        for i, learner in enumerate(learners):
+            sub = df[df["learner"] == learner].set_index("dataset").reindex(datasets)
+            ax.bar(
+                x + (i - (len(learners) - 1) / 2) * width,
+                sub[f"{metric}_mean"],
+                width,
+                yerr=sub[f"{metric}_std"],
+                capsize=2,
+                label=LEARNER_LABELS.get(learner, learner),
+                color=plt.get_cmap("tab10")(i % 10),
+            )
+        ax.set_xticks(x, [DATASET_LABELS.get(d, d) for d in datasets])
+        ax.set_yscale("log")
+        ax.set_ylabel(metric.replace("_", " ") + " (log scale)")
+        ax.set_title(title)
+        ax.grid(axis="y", alpha=0.3, which="both")
+    axes.flat[-1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
+    fig.tight_layout()
+    save_figure(fig, png, pdf)

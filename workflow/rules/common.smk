@@ -1,0 +1,68 @@
+# Config validation and helpers shared by all stages.
+
+import sys
+from pathlib import Path
+
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import min_version, validate
+
+min_version("9.0")
+
+sys.path.insert(0, str(Path(workflow.basedir) / "src"))
+
+from primsel.config_checks import (  # noqa: E402
+    ConfigError,
+    check_config,
+    describe_schema_errors,
+)
+from primsel.tables import table_title  # noqa: E402
+
+SCHEMA = Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"
+try:
+    validate(config, schema=str(SCHEMA))  # also fills schema defaults
+except WorkflowError:
+    import yaml
+
+    # Snakemake's own message dumps the whole schema; name just the keys at fault.
+    raise ValueError(
+        describe_schema_errors(config, yaml.safe_load(SCHEMA.read_text()))
+    ) from None
+try:
+    check_config(config)
+except ConfigError as err:
+    raise ValueError(f"invalid config: {err}") from None
+
+
+ENV_FILE = "../../environment.yml"
+LEARNERS = list(config["learners"])
+SYN = config["synthetic"]
+SYN_SEEDS = list(SYN["seeds"])
+SYN_TABLES = SYN["tables"]
+SYN_DATASETS = list(dict.fromkeys(d for names in SYN_TABLES.values() for d in names))
+
+
+wildcard_constraints:
+    dataset="[a-z][a-z0-9_]*",
+    learner="|".join(LEARNERS),
+    seed=r"\d+",
+    group=r"synthetic/[a-z][a-z0-9_]*",
+
+
+def group_seeds(group):
+    """Replicate seeds of a result group (``synthetic/<dataset>``)."""
+    if group.startswith("synthetic/"):
+        return SYN_SEEDS
+    raise ValueError(f"unknown result group {group!r}")
+
+
+def synthetic_targets():
+    tables = [
+        f"results/tables/{name}.{ext}" for name in SYN_TABLES for ext in ("csv", "md")
+    ] + [f"results/tables/{name}_vs_paper.md" for name in SYN_TABLES]
+    figures = [
+        "results/figures/synthetic_losses.png",
+        "results/figures/synthetic_losses.pdf",
+        "results/figures/figure1.png",
+        "results/figures/figure1.pdf",
+    ]
+    return tables + figures

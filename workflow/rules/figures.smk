@@ -1,0 +1,43 @@
+# Stage 4: figures.
+
+
+rule synthetic_bar_chart:
+    input:
+        tables=expand("results/tables/{table}.csv", table=list(SYN_TABLES)),
+    output:
+        png="results/figures/synthetic_losses.png",
+        pdf="results/figures/synthetic_losses.pdf",
+    log:
+        "results/logs/figures/synthetic_losses.log",
+    benchmark:
+        "results/benchmarks/figures/synthetic_losses.tsv"
+    conda:
+        ENV_FILE
+    threads: 1
+    params:
+        titles=list(SYN_TABLES),
+    script:
+        "../scripts/plot_bars.py"
+
+
+rule figure1:
+    output:
+        png="results/figures/figure1.png",
+        pdf="results/figures/figure1.pdf",
+        data="results/figures/figure1_data.npz",
+    log:
+        "results/logs/figures/figure1.log",
+    benchmark:
+        "results/benchmarks/figures/figure1.tsv"
+    conda:
+        ENV_FILE
+    threads: 1
+    params:
+        fig=config["figure1"],
+        eps=config["near_far"]["eps"],
+        learner_params={
+            name: config["learner_params"].get(name, {})
+            for name in config["figure1"]["learners"]
+        },
+    script:
+        "../scripts/figure1.py"

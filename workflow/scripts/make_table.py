@@ -1,0 +1,34 @@
+"""Aggregate eval.json files into a table: CSV, paper-layout Markdown, comparison, timings."""
+
+import pandas as pd
+
+from primsel.io import read_json, write_csv, write_text
+from primsel.runtime import limit_threads, setup_logging
+from primsel.tables import (
+    compare_with_paper,
+    comparison_markdown,
+    paper_layout_markdown,
+    summarise,
+)
+
+log = setup_logging(snakemake.log[0])
+limit_threads(snakemake.threads)
+
+records = [read_json(p) for p in snakemake.input.evals]
+summary = summarise(records)
+datasets = list(snakemake.params.datasets)
+title = snakemake.params.title
+write_csv(snakemake.output.csv, summary)
+write_text(
+    snakemake.output.md,
+    paper_layout_markdown(summary, "test_loss", datasets, f"{title}: average test loss")
+    + "\n"
+    + paper_layout_markdown(summary, "test_accuracy", datasets, f"{title}: test accuracy"),
+)
+paper = pd.read_csv(snakemake.input.paper)
+cmp = compare_with_paper(summary, paper, snakemake.params.paper_table)
+write_text(snakemake.output.vs_paper, comparison_markdown(cmp, f"{title}: ours vs the paper"))
+# Timings vary between runs; they live apart from the deterministic tables.
+times = summarise(records, metrics=("fit_seconds",))
+write_csv(snakemake.output.fit_seconds, times)
+log.info("%d records -> %s\n%s", len(records), snakemake.output.csv, summary.to_string())
