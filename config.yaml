@@ -87,3 +87,49 @@ figure1:
   grid: 200                 # pixels per side of each panel
   noise_value: 0.5          # value of the irrelevant coordinate on the drawn plane
   learners: [euclidean, direct_global, kissme_local, lmnn_global, lmnn_local]
+
+# Motion study (paper V.B, Table III, Figure 2, the speedup).
+motion:
+  seeds: [0]                # replicates (each plans its own library)
+  arm:
+    link_lengths: [0.25, 0.25, 0.25, 0.25]   # 4-link planar arm, base at the origin
+    start: [0.7853981633974483, -0.7853981633974483, 0.0, 0.0]   # (pi/4, -pi/4, 0, 0)
+    goal: [2.356194490192345, 0.7853981633974483, 0.0, 0.0]      # (3pi/4, pi/4, 0, 0)
+  problems:
+    min_obstacles: 1
+    max_obstacles: 8
+    box: 1.2                # task-space box [-box, box]^2 for obstacle centres and the grid
+    min_radius: 0.05
+    max_radius: 0.25
+    grid: 10                # feature grid: grid x grid vertices (d = 100)
+  pools:
+    library: 100            # primitives in the library (first solved candidates, in id order)
+    library_candidates: 130 # candidate problems planned for the library (>= library)
+    train: 500
+    test: 500
+  planning:
+    termination: time       # time: the paper's PRM* cutoff; vertices: exact, repeatable
+    time_limit_s: 1.0
+    n_vertices: 2000        # roadmap size for termination: vertices
+    simplify: true          # OMPL vertex reduction + shortcutting, then our exact check
+    shards: 4               # parallel planning jobs
+  adapt:
+    resolution: 0.05        # e, rad per joint between neighbouring configurations
+    sigma_deg: 5.0          # perturbation std per joint (paper: 5 degrees)
+    taper: 20               # neighbours each side receiving a cosine-tapered displacement
+    merge_gap: 20           # colliding ranges closer than this share one displacement
+    max_rounds: 25          # deterministic round budget per trial (calibration: README)
+    length_cap: 4.0         # a trial whose dense path grows beyond this x its length fails
+    time_limit_s: null      # opt-in wall-clock cutoff per trial (paper: 0.1 s); null = off
+    n_trials: 100           # trials per (primitive, problem) pair: cost = failure rate
+    shards: 8               # parallel cost jobs per split (train, test)
+  edges_per_problem: 20     # library primitives paired with each training problem (|D|)
+  report:
+    n_pairs: 400            # test pairs sampled for the adaptation report
+    budgets: [10, 25, 50, 100, 200]
+    caps: [1.5, 2.0, 3.0, 4.0, 8.0]
+  speedup:
+    nominal_adapt_s: 0.1    # the paper's adaptation cutoff
+    nominal_plan_s: 1.0     # the paper's planning cutoff
+  figure2:
+    problem: 0              # library primitive drawn in Figure 2

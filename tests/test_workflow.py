@@ -2,6 +2,7 @@
 
 import copy
 import json
+import shutil
 
 import numpy as np
 import pandas as pd
@@ -111,7 +112,16 @@ def test_changing_one_learner_parameter_reruns_only_its_jobs(built):
         "dataset=edges20, learner=kissme_local",
         "dataset=noisy, learner=kissme_local",
     ]
-    assert {r for r, _ in jobs} == {"fit_learner", "synthetic_table", "synthetic_bar_chart", "all"}
+    assert [w for r, w in jobs if r == "motion_fit_learner"] == ["learner=kissme_local"]
+    assert {r for r, _ in jobs} == {
+        "fit_learner",
+        "motion_fit_learner",
+        "synthetic_table",
+        "motion_table",
+        "speedup",
+        "synthetic_bar_chart",
+        "all",
+    }
 
 
 def test_changing_eps_reruns_the_split_and_what_depends_on_it(built):
@@ -126,6 +136,9 @@ def test_changing_eps_reruns_the_split_and_what_depends_on_it(built):
     assert "synthetic_dataset" not in rules
     assert {"near_far_split", "fit_learner", "figure1"} <= rules
     assert sum(r == "near_far_split" for r, _ in jobs) == 3
+    assert "motion_near_far_split" in rules
+    # the expensive motion steps do not depend on eps
+    assert not rules & {"motion_problems", "motion_plan_shard", "motion_costs_shard"}
 
 
 @pytest.mark.parametrize(
@@ -149,3 +162,85 @@ def test_invalid_config_fails_before_any_job_with_the_key(tmp_path, mutate, key)
     assert proc.returncode != 0
     assert key in proc.stdout + proc.stderr
     assert not (work / "results").exists()
+
+
+# --------------------------------------------------------------------------- motion study
+
+
+def test_motion_outputs_have_the_documented_layout(built):
+    m = TINY["motion"]
+    res = built / "results"
+    for path in (
+        "tables/table3_motion.csv",
+        "tables/table3_motion.md",
+        "tables/table3_motion_vs_paper.md",
+        "tables/speedup.csv",
+        "tables/speedup.md",
+        "figures/figure2.png",
+        "figures/figure2.pdf",
+        "figures/speedup.png",
+        "figures/adaptation_histogram.png",
+        "motion/adaptation_report.md",
+    ):
+        assert (res / path).stat().st_size > 0, path
+    k, n_train, n_test = m["pools"]["library"], m["pools"]["train"], m["pools"]["test"]
+    with np.load(res / "motion" / "seed0" / "data.npz") as z:
+        assert z["primitives"].shape == (k, 100)
+        assert z["train_X"].shape == (n_train, 100) and z["test_X"].shape == (n_test, 100)
+        assert z["test_cost"].shape == (n_test, k) and not np.isnan(z["test_cost"]).any()
+        # each training problem has exactly edges_per_problem edges
+        assert np.all((~np.isnan(z["train_cost"])).sum(axis=1) == m["edges_per_problem"])
+        costs = z["test_cost"]
+        assert np.all((costs >= 0) & (costs <= 1))
+        # a failure rate over n_trials trials is a multiple of 1 / n_trials
+        np.testing.assert_allclose(
+            costs * m["adapt"]["n_trials"], np.round(costs * m["adapt"]["n_trials"]), atol=1e-9
+        )
+        assert z["path_offsets"].shape == (k + 1,)
+        assert np.all(z["primitives"] >= 0)
+    table = pd.read_csv(res / "tables" / "table3_motion.csv")
+    assert set(table["learner"]) == set(TINY["learners"])
+    for row in table.itertuples():
+        ev = json.loads((res / "motion" / "seed0" / row.learner / "eval.json").read_text())
+        assert row.test_loss_mean == pytest.approx(ev["test_loss"], rel=1e-5, abs=1e-9)
+
+
+def test_motion_library_paths_are_collision_free_in_their_problems(built):
+    from primsel.motion.arm import path_is_free
+    from primsel.motion.problems import unpack_paths
+    from primsel.motion.study import library_problems, make_arm
+
+    with np.load(built / "results" / "motion" / "seed0" / "library.npz") as z:
+        lib = {k: z[k] for k in z.files}
+    arm = make_arm(TINY["motion"]["arm"])
+    paths = unpack_paths(lib["path_points"], lib["path_offsets"])
+    for path, prob in zip(paths, library_problems(lib), strict=True):
+        assert path is not None
+        np.testing.assert_allclose(path[0], arm.start_q)
+        np.testing.assert_allclose(path[-1], arm.goal_q)
+        assert path_is_free(
+            path, TINY["motion"]["adapt"]["resolution"], arm.lengths, prob.centres, prob.radii
+        )
+
+
+def test_motion_shard_count_does_not_change_the_costs(built, tmp_path):
+    """Rerun the cost matrices with other shard counts: identical numbers."""
+    work = make_workdir(tmp_path, copy.deepcopy(TINY))
+    src = built / "results" / "motion" / "seed0"
+    dst = work / "results" / "motion" / "seed0"
+    dst.mkdir(parents=True)
+    for name in ("problems.npz", "problems_summary.json", "library.npz", "planning_summary.json"):
+        shutil.copy(src / name, dst / name)
+    cfg = copy.deepcopy(TINY)
+    cfg["motion"]["adapt"]["shards"] = 3
+    write_config(work, cfg)
+    run_snakemake(
+        work,
+        "results/motion/seed0/data.npz",
+        "--allowed-rules",
+        "motion_costs_shard",
+        "motion_data",
+    )
+    with np.load(src / "data.npz") as a, np.load(dst / "data.npz") as b:
+        for key in ("train_cost", "test_cost", "train_mean_checks", "test_mean_checks"):
+            np.testing.assert_array_equal(a[key], b[key])

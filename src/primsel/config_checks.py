@@ -40,6 +40,9 @@ def check_learner_params(learner_params: dict) -> None:
 def check_config(config: dict) -> None:
     """Raise :class:`ConfigError` for the first semantic problem found."""
     check_learner_params(config.get("learner_params", {}))
+    motion = config.get("motion")
+    if motion:
+        check_motion(motion)
     syn = config.get("synthetic")
     if syn:
         defined = set(syn["datasets"])
@@ -62,3 +65,25 @@ def describe_schema_errors(config: dict, schema: dict) -> str:
         key = ".".join(str(p) for p in err.absolute_path) or "(top level)"
         lines.append(f"  {key}: {err.message}")
     return "invalid config (workflow/schemas/config.schema.yaml):\n" + "\n".join(lines)
+
+
+def check_motion(m: dict) -> None:
+    pools, probs = m["pools"], m["problems"]
+    if pools["library_candidates"] < pools["library"]:
+        raise ConfigError(
+            f"motion.pools.library_candidates ({pools['library_candidates']}) must be >= "
+            f"motion.pools.library ({pools['library']})"
+        )
+    if m["edges_per_problem"] > pools["library"]:
+        raise ConfigError(
+            f"motion.edges_per_problem ({m['edges_per_problem']}) must be <= "
+            f"motion.pools.library ({pools['library']})"
+        )
+    if probs["min_obstacles"] > probs["max_obstacles"]:
+        raise ConfigError("motion.problems.min_obstacles must be <= motion.problems.max_obstacles")
+    if probs["min_radius"] > probs["max_radius"]:
+        raise ConfigError("motion.problems.min_radius must be <= motion.problems.max_radius")
+    if not 0 <= m["figure2"]["problem"] < pools["library"]:
+        raise ConfigError(
+            f"motion.figure2.problem must be a library index in [0, {pools['library']})"
+        )

@@ -53,6 +53,9 @@ def evaluate(selector, train_X, train_cost, test_X, test_cost) -> dict:
         "train_coverage": train["coverage"],
         "test_loss": test["loss"],
         "test_accuracy": selection_accuracy(test_cost, sel_test),
+        # absolute cost of the selected primitives (the expected failure rate in the motion
+        # study), beside the regret-style loss
+        "test_selected_cost": float(np.nanmean(test_cost[np.arange(len(sel_test)), sel_test])),
         "n_train": train["n_points"],
         "n_test": test["n_points"],
     }

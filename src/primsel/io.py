@@ -43,7 +43,7 @@ def load_npz(path) -> dict[str, np.ndarray]:
 
 def write_json(path, obj) -> None:
     with atomic_path(path) as tmp:
-        tmp.write_text(json.dumps(obj, indent=2, sort_keys=True, default=_default) + "\n")
+        tmp.write_text(json.dumps(obj, indent=2, sort_keys=True, default=json_default) + "\n")
 
 
 def read_json(path):
@@ -60,7 +60,8 @@ def write_csv(path, df, float_format: str = "%.6g") -> None:
         df.to_csv(tmp, index=False, float_format=float_format)
 
 
-def _default(o):
+def json_default(o):
+    """JSON encoding of numpy scalars and arrays."""
     if isinstance(o, np.integer):
         return int(o)
     if isinstance(o, np.floating):

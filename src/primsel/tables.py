@@ -136,7 +136,10 @@ def compare_with_paper(
                 "ours_std": std,
                 "paper": paper_value,
                 "ratio": mean / paper_value if paper_value else float("nan"),
-                "beyond_2std": bool(abs(mean - paper_value) > 2 * std),
+                # one seed has no spread to compare against
+                "beyond_2std": bool(abs(mean - paper_value) > 2 * std)
+                if int(hit["n_seeds"].iloc[0]) > 1
+                else None,
             }
         )
     return _order(pd.DataFrame(rows)) if rows else pd.DataFrame(rows)
@@ -160,7 +163,7 @@ def comparison_markdown(cmp: pd.DataFrame, title: str) -> str:
             fmt(r.ours_mean, r.ours_std),
             f"{r.paper:g}",
             f"{r.ratio:.2f}",
-            "yes" if r.beyond_2std else "",
+            "n/a (1 seed)" if r.beyond_2std is None else ("yes" if r.beyond_2std else ""),
         ]
         for r in cmp.itertuples()
     ]

@@ -32,3 +32,17 @@ figure1:
   grid: 16
   noise_value: 0.5
   learners: [euclidean, lmnn_global]
+motion:
+  seeds: [0]
+  arm:
+    link_lengths: [0.25, 0.25, 0.25, 0.25]
+    start: [0.7853981633974483, -0.7853981633974483, 0.0, 0.0]
+    goal: [2.356194490192345, 0.7853981633974483, 0.0, 0.0]
+  problems: {min_obstacles: 1, max_obstacles: 6, box: 1.2, min_radius: 0.05, max_radius: 0.25, grid: 10}
+  pools: {library: 5, library_candidates: 8, train: 8, test: 6}
+  planning: {termination: vertices, time_limit_s: 1.0, n_vertices: 400, simplify: true, shards: 2}
+  adapt: {resolution: 0.05, sigma_deg: 5.0, taper: 20, merge_gap: 20, max_rounds: 10, length_cap: 4.0, time_limit_s: null, n_trials: 10, shards: 2}
+  edges_per_problem: 3
+  report: {n_pairs: 12, budgets: [5, 10], caps: [2.0, 4.0]}
+  speedup: {nominal_adapt_s: 0.1, nominal_plan_s: 1.0}
+  figure2: {problem: 0}

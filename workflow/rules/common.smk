@@ -38,6 +38,9 @@ LEARNERS = list(config["learners"])
 SYN = config["synthetic"]
 SYN_SEEDS = list(SYN["seeds"])
 SYN_TABLES = SYN["tables"]
+MOTION = config["motion"]
+MOTION_SEEDS = list(MOTION["seeds"])
+MOTION_DIR = "results/motion/seed{seed}"
 SYN_DATASETS = list(dict.fromkeys(d for names in SYN_TABLES.values() for d in names))
 
 
@@ -66,3 +69,27 @@ def synthetic_targets():
         "results/figures/figure1.pdf",
     ]
     return tables + figures
+
+
+def motion_targets():
+    return [
+        "results/tables/table3_motion.csv",
+        "results/tables/table3_motion.md",
+        "results/tables/table3_motion_vs_paper.md",
+        "results/tables/speedup.csv",
+        "results/tables/speedup.md",
+        "results/figures/speedup.png",
+        "results/figures/figure2.png",
+        "results/figures/figure2.pdf",
+        "results/motion/adaptation_report.md",
+        "results/figures/adaptation_histogram.png",
+    ]
+
+
+def motion_cost_files(split, kind):
+    suffix = ".npz" if kind == "costs" else "_timing.json"
+    return expand(
+        f"{MOTION_DIR}/costs/{split}_shard{{shard}}{suffix}",
+        shard=range(MOTION["adapt"]["shards"]),
+        allow_missing=True,
+    )

@@ -41,3 +41,25 @@ rule figure1:
         },
     script:
         "../scripts/figure1.py"
+
+
+rule figure2:
+    input:
+        library=f"results/motion/seed{MOTION_SEEDS[0]}/library.npz",
+        problems=f"results/motion/seed{MOTION_SEEDS[0]}/problems.npz",
+    output:
+        png="results/figures/figure2.png",
+        pdf="results/figures/figure2.pdf",
+    log:
+        "results/logs/figures/figure2.log",
+    benchmark:
+        "results/benchmarks/figures/figure2.tsv"
+    conda:
+        ENV_FILE
+    threads: 1
+    params:
+        arm=MOTION["arm"],
+        problem=MOTION["figure2"]["problem"],
+        box=MOTION["problems"]["box"],
+    script:
+        "../scripts/figure2.py"

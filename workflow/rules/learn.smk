@@ -55,3 +55,44 @@ rule fit_learner:
         train_cost_key="train_cost_full",
     script:
         "../scripts/fit_learner.py"
+
+
+# The motion study reuses both rules unchanged, on its own data.npz files.
+use rule near_far_split as motion_near_far_split with:
+    input:
+        data=expand("results/motion/seed{seed}/data.npz", seed=MOTION_SEEDS),
+    output:
+        split=expand("results/motion/seed{seed}/split.npz", seed=MOTION_SEEDS),
+        summary="results/motion/split_summary.json",
+    log:
+        "results/logs/motion/split.log",
+    benchmark:
+        "results/benchmarks/motion/split.tsv"
+    params:
+        eps=config["near_far"]["eps"],
+        seeds=MOTION_SEEDS,
+        cost_key="train_cost",
+
+
+use rule fit_learner as motion_fit_learner with:
+    input:
+        data=expand("results/motion/seed{seed}/data.npz", seed=MOTION_SEEDS),
+        split=expand("results/motion/seed{seed}/split.npz", seed=MOTION_SEEDS),
+    output:
+        evals=expand(
+            "results/motion/seed{seed}/{{learner}}/eval.json", seed=MOTION_SEEDS
+        ),
+        models=expand(
+            "results/motion/seed{seed}/{{learner}}/model.npz", seed=MOTION_SEEDS
+        ),
+    log:
+        "results/logs/motion/{learner}.log",
+    benchmark:
+        "results/benchmarks/motion/{learner}.tsv"
+    params:
+        learner_params=lambda wc: config["learner_params"].get(wc.learner, {}),
+        seeds=MOTION_SEEDS,
+        # Training problems have 20 of 100 edges: the train loss counts the problems whose
+        # selected primitive is among them (train_coverage in eval.json).
+        train_cost_key="train_cost",
+        group="motion",

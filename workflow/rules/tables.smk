@@ -28,5 +28,62 @@ rule synthetic_table:
         datasets=lambda wc: SYN_TABLES[wc.table],
         paper_table=lambda wc: wc.table.split("_")[0],
         title=lambda wc: table_title(wc.table),
+        metrics=["test_loss", "test_accuracy"],
+        compare_metrics=["test_loss"],
     script:
         "../scripts/make_table.py"
+
+
+use rule synthetic_table as motion_table with:
+    input:
+        evals=expand(
+            "results/motion/seed{seed}/{learner}/eval.json",
+            seed=MOTION_SEEDS,
+            learner=LEARNERS,
+        ),
+        paper="workflow/resources/paper_results.csv",
+    output:
+        csv="results/tables/table3_motion.csv",
+        md="results/tables/table3_motion.md",
+        vs_paper="results/tables/table3_motion_vs_paper.md",
+        fit_seconds="results/tables/table3_motion_fit_seconds.csv",
+    log:
+        "results/logs/tables/table3_motion.log",
+    benchmark:
+        "results/benchmarks/tables/table3_motion.tsv"
+    params:
+        datasets=["motion"],
+        paper_table="table3",
+        title=table_title("table3_motion"),
+        metrics=["train_loss", "test_loss"],
+        compare_metrics=["train_loss", "test_loss"],
+
+
+rule speedup:
+    input:
+        data=f"results/motion/seed{MOTION_SEEDS[0]}/data.npz",
+        timing=f"results/motion/seed{MOTION_SEEDS[0]}/costs_timing.json",
+        planning=f"results/motion/seed{MOTION_SEEDS[0]}/planning_summary.json",
+        models=expand(
+            "results/motion/seed{seed}/{learner}/model.npz",
+            seed=MOTION_SEEDS[0],
+            learner=LEARNERS,
+        ),
+    output:
+        csv="results/tables/speedup.csv",
+        md="results/tables/speedup.md",
+        png="results/figures/speedup.png",
+        pdf="results/figures/speedup.pdf",
+    log:
+        "results/logs/tables/speedup.log",
+    benchmark:
+        "results/benchmarks/tables/speedup.tsv"
+    conda:
+        ENV_FILE
+    threads: 1
+    params:
+        learners=LEARNERS,
+        nominal_adapt_s=MOTION["speedup"]["nominal_adapt_s"],
+        nominal_plan_s=MOTION["speedup"]["nominal_plan_s"],
+    script:
+        "../scripts/speedup.py"

@@ -76,4 +76,92 @@ properties:
         type: array
         minItems: 1
         items: {$ref: "#/$defs/learner_name"}
-required: [near_far, learners, learner_params, synthetic, figure1]
+  motion:
+    type: object
+    additionalProperties: false
+    required: [seeds, arm, problems, pools, planning, adapt, edges_per_problem, report, speedup, figure2]
+    properties:
+      seeds:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 0}
+      arm:
+        type: object
+        additionalProperties: false
+        required: [link_lengths, start, goal]
+        properties:
+          link_lengths:
+            type: array
+            minItems: 4
+            maxItems: 4
+            items: {type: number, exclusiveMinimum: 0}
+          start: {type: array, minItems: 4, maxItems: 4, items: {type: number, minimum: -3.141592653589793, maximum: 3.141592653589793}}
+          goal: {type: array, minItems: 4, maxItems: 4, items: {type: number, minimum: -3.141592653589793, maximum: 3.141592653589793}}
+      problems:
+        type: object
+        additionalProperties: false
+        required: [min_obstacles, max_obstacles, box, min_radius, max_radius, grid]
+        properties:
+          min_obstacles: {type: integer, minimum: 0}
+          max_obstacles: {type: integer, minimum: 0}
+          box: {type: number, exclusiveMinimum: 0}
+          min_radius: {type: number, exclusiveMinimum: 0}
+          max_radius: {type: number, exclusiveMinimum: 0}
+          grid: {type: integer, minimum: 2}
+      pools:
+        type: object
+        additionalProperties: false
+        required: [library, library_candidates, train, test]
+        properties:
+          library: {type: integer, minimum: 2}
+          library_candidates: {type: integer, minimum: 2}
+          train: {$ref: "#/$defs/positive_int"}
+          test: {$ref: "#/$defs/positive_int"}
+      planning:
+        type: object
+        additionalProperties: false
+        required: [termination, time_limit_s, n_vertices, simplify, shards]
+        properties:
+          termination: {type: string, enum: [time, vertices]}
+          time_limit_s: {type: number, exclusiveMinimum: 0}
+          n_vertices: {type: integer, minimum: 3}
+          simplify: {type: boolean}
+          shards: {$ref: "#/$defs/positive_int"}
+      adapt:
+        type: object
+        additionalProperties: false
+        required: [resolution, sigma_deg, taper, merge_gap, max_rounds, length_cap, time_limit_s, n_trials, shards]
+        properties:
+          resolution: {type: number, exclusiveMinimum: 0}
+          sigma_deg: {type: number, minimum: 0}
+          taper: {type: integer, minimum: 0}
+          merge_gap: {type: integer, minimum: 0}
+          max_rounds: {type: integer, minimum: 0}
+          length_cap: {type: number, minimum: 1}
+          time_limit_s: {type: ["number", "null"], exclusiveMinimum: 0}
+          n_trials: {$ref: "#/$defs/positive_int"}
+          shards: {$ref: "#/$defs/positive_int"}
+      edges_per_problem: {$ref: "#/$defs/positive_int"}
+      report:
+        type: object
+        additionalProperties: false
+        required: [n_pairs, budgets, caps]
+        properties:
+          n_pairs: {$ref: "#/$defs/positive_int"}
+          budgets: {type: array, minItems: 1, items: {type: integer, minimum: 0}}
+          caps: {type: array, minItems: 1, items: {type: number, minimum: 1}}
+      speedup:
+        type: object
+        additionalProperties: false
+        required: [nominal_adapt_s, nominal_plan_s]
+        properties:
+          nominal_adapt_s: {type: number, exclusiveMinimum: 0}
+          nominal_plan_s: {type: number, exclusiveMinimum: 0}
+      figure2:
+        type: object
+        additionalProperties: false
+        required: [problem]
+        properties:
+          problem: {type: integer, minimum: 0}
+required: [near_far, learners, learner_params, synthetic, figure1, motion]

@@ -19,14 +19,22 @@ summary = summarise(records)
 datasets = list(snakemake.params.datasets)
 title = snakemake.params.title
 write_csv(snakemake.output.csv, summary)
+METRIC_TITLES = {
+    "test_loss": "average test loss",
+    "train_loss": "average train loss",
+    "test_accuracy": "test accuracy",
+}
 write_text(
     snakemake.output.md,
-    paper_layout_markdown(summary, "test_loss", datasets, f"{title}: average test loss")
-    + "\n"
-    + paper_layout_markdown(summary, "test_accuracy", datasets, f"{title}: test accuracy"),
+    "\n".join(
+        paper_layout_markdown(summary, m, datasets, f"{title}: {METRIC_TITLES.get(m, m)}")
+        for m in snakemake.params.metrics
+    ),
 )
 paper = pd.read_csv(snakemake.input.paper)
-cmp = compare_with_paper(summary, paper, snakemake.params.paper_table)
+cmp = compare_with_paper(
+    summary, paper, snakemake.params.paper_table, metrics=tuple(snakemake.params.compare_metrics)
+)
 write_text(snakemake.output.vs_paper, comparison_markdown(cmp, f"{title}: ours vs the paper"))
 # Timings vary between runs; they live apart from the deterministic tables.
 times = summarise(records, metrics=("fit_seconds",))

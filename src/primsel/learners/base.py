@@ -30,7 +30,7 @@ from typing import ClassVar
 import numpy as np
 from scipy.spatial import cKDTree
 
-from primsel.io import save_npz
+from primsel.io import json_default, save_npz
 from primsel.nearfar import NearFarSplit, near_far_split
 
 log = logging.getLogger(__name__)
@@ -201,7 +201,7 @@ class PrimitiveSelector:
         }
         save_npz(
             path,
-            __meta__=np.array(json.dumps(meta, default=_json_default, sort_keys=True)),
+            __meta__=np.array(json.dumps(meta, default=json_default, sort_keys=True)),
             primitives=self.primitives_,
             **self._state(),
         )
@@ -225,16 +225,6 @@ class PrimitiveSelector:
         obj._set_state(arrays)
         obj._after_fit()
         return obj
-
-
-def _json_default(o):
-    if isinstance(o, np.integer):
-        return int(o)
-    if isinstance(o, np.floating):
-        return float(o)
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
 
 
 class GlobalMetricSelector(PrimitiveSelector):

@@ -1,0 +1,122 @@
+"""Benchmark of the adaptation kernel: numba vs the numpy reference, and the rate distribution.
+
+Run: .venv/bin/python benchmarks/bench_adaptation.py [--pairs 1000] [--ref-pairs 40]
+Plans a small library (PRM*, fixed vertex count, so the benchmark is repeatable), draws
+problems, and reports trials/s and checks/trial for both implementations on the same pairs
+(one run, same machine), then the distribution of failure rates over colliding pairs and the
+diagnostics used to calibrate the round budget.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+import numba
+import numpy as np
+
+from primsel.motion.adaptation import AdaptParams, adaptation_diagnostics, failure_rates
+from primsel.motion.adaptation_reference import failure_rates_reference
+from primsel.motion.planning import plan
+from primsel.motion.problems import ProblemSampler
+
+
+def library(n_primitives: int, seed: int = 0):
+    sampler = ProblemSampler()
+    paths, pid = [], 0
+    while len(paths) < n_primitives:
+        r = plan(
+            sampler.sample(seed, "bench-library", pid),
+            seed=pid,
+            termination="vertices",
+            n_vertices=1500,
+        )
+        pid += 1
+        if r.solved:
+            paths.append(r.path)
+    return paths
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--primitives", type=int, default=20)
+    ap.add_argument("--problems", type=int, default=100)
+    ap.add_argument("--pairs", type=int, default=1000)
+    ap.add_argument("--ref-pairs", type=int, default=40)
+    ap.add_argument("--trials", type=int, default=100)
+    ap.add_argument("--max-rounds", type=int, default=AdaptParams().max_rounds)
+    args = ap.parse_args()
+    params = AdaptParams(max_rounds=args.max_rounds)
+
+    t = time.perf_counter()
+    paths = library(args.primitives)
+    problems = ProblemSampler().sample_many(0, "bench-problems", range(args.problems))
+    print(f"library of {len(paths)} primitives planned in {time.perf_counter() - t:.1f} s")
+    g = np.random.default_rng(0)
+    prob = g.integers(0, len(problems), args.pairs)
+    prim = g.integers(0, len(paths), args.pairs)
+
+    failure_rates(paths, problems, prob[:4], prim[:4], n_trials=2, params=params)  # compile
+    ref = slice(0, args.ref_pairs)
+    r_k, s_k = failure_rates(
+        paths, problems, prob[ref], prim[ref], n_trials=args.trials, params=params
+    )
+    r_r, s_r = failure_rates_reference(
+        paths, problems, prob[ref], prim[ref], n_trials=args.trials, params=params
+    )
+    col = s_k["colliding"]
+    print(
+        f"\n== same {args.ref_pairs} pairs ({col.sum()} colliding) x {args.trials} trials, "
+        f"max_rounds={params.max_rounds} =="
+    )
+    print(
+        f"numba kernel ({s_k['n_threads']} threads): {s_k['trials_per_s']:9.0f} trials/s, "
+        f"{s_k['mean_checks'][col].mean():.0f} checks/trial"
+    )
+    print(
+        f"numpy reference (1 thread):  {s_r['trials_per_s']:9.1f} trials/s, "
+        f"{s_r['mean_checks'][col].mean():.0f} checks/trial"
+    )
+    print(
+        f"speedup {s_k['trials_per_s'] / s_r['trials_per_s']:.0f}x; identical rates: "
+        f"{np.array_equal(r_k, r_r)}"
+    )
+
+    r, s = failure_rates(paths, problems, prob, prim, n_trials=args.trials, params=params)
+    c = s["colliding"]
+    rc = r[c]
+    print(f"\n== {args.pairs} pairs x {args.trials} trials ==")
+    print(
+        f"colliding {c.mean():.1%}; {s['trials']} trials in {s['trial_seconds']:.1f} s = "
+        f"{s['trials_per_s']:.0f} trials/s, {s['checks'] / s['trial_seconds'] / 1e6:.1f} "
+        f"M checks/s, {s['mean_checks'][c].mean():.0f} checks/trial, "
+        f"{s['mean_rounds'][c].mean():.1f} rounds/trial"
+    )
+    hist, edges = np.histogram(rc, bins=np.linspace(0, 1, 11))
+    print("failure rate histogram over colliding pairs:")
+    for h, a, b in zip(hist, edges[:-1], edges[1:], strict=True):
+        print(f"  [{a:.1f}, {b:.1f}{']' if b == 1 else ')'} {h:5d} {'#' * int(60 * h / len(rc))}")
+    print(
+        f"rate 0: {np.mean(rc == 0):.1%}, strictly between: {np.mean((rc > 0) & (rc < 1)):.1%}"
+        f", 1: {np.mean(rc == 1):.1%}; mean over colliding {rc.mean():.3f}, over all "
+        f"{r.mean():.3f}; cap hits {s['cap_hits'].sum()}"
+    )
+
+    d = adaptation_diagnostics(
+        paths,
+        problems,
+        prob[:500],
+        prim[:500],
+        n_trials=args.trials,
+        params=params,
+        budgets=(10, 25, 50, 100, 200),
+    )
+    d["histogram"].pop("rates")
+    print("\n== diagnostics (500 pairs) ==")
+    print(json.dumps({k: d[k] for k in ("cap", "budget", "histogram")}, indent=1))
+    print(f"\nnumba threads: {numba.get_num_threads()}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,229 @@
+"""Motion problems: circular obstacles around the arm, their sampler, features and storage.
+
+A problem is its obstacle set (the start and goal configurations are fixed by the
+:class:`~primsel.motion.arm.Arm`). Problems are drawn from
+``primsel.seeding.rng(seed, pool, problem_id)``, so a problem depends only on
+(seed, pool name, id) and never on which job draws it or in what order.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from primsel.motion.arm import Arm, link_collisions
+from primsel.seeding import rng as keyed_rng
+
+
+@dataclass(frozen=True)
+class Problem:
+    """Circular obstacles: ``centres`` (m, 2) and ``radii`` (m,), m >= 0.
+
+    ``n_rejected`` counts obstacle draws that were rejected because they touched the arm at
+    its start or goal configuration (0 for hand-made problems).
+    """
+
+    centres: np.ndarray
+    radii: np.ndarray
+    n_rejected: int = 0
+
+    def __post_init__(self):
+        centres = (
+            np.asarray(self.centres, dtype=np.float64).reshape(-1, 2)
+            if np.size(self.centres)
+            else np.zeros((0, 2))
+        )
+        radii = np.asarray(self.radii, dtype=np.float64).reshape(-1)
+        if centres.shape[0] != radii.shape[0]:
+            raise ValueError(f"{centres.shape[0]} centres but {radii.shape[0]} radii")
+        if not (np.all(np.isfinite(centres)) and np.all(np.isfinite(radii))):
+            raise ValueError("obstacle centres and radii must be finite")
+        if np.any(radii <= 0):
+            raise ValueError(f"obstacle radii must be positive, got {radii}")
+        centres.setflags(write=False)
+        radii.setflags(write=False)
+        object.__setattr__(self, "centres", centres)
+        object.__setattr__(self, "radii", radii)
+
+    @property
+    def n_obstacles(self) -> int:
+        return int(self.radii.shape[0])
+
+
+@dataclass(frozen=True)
+class ProblemSampler:
+    """Random problems of the motion study.
+
+    Defaults (documented choices, the paper gives none):
+
+    * obstacle count uniform in ``{min_obstacles, ..., max_obstacles}`` = 1..8;
+    * centres uniform in the task-space box ``[-box, box]^2`` with ``box = 1.2`` (20 % beyond
+      the arm's reach of 1.0, so obstacles can also sit just outside the reach);
+    * radii uniform in ``[0.05, 0.25]`` (from a fifth of a link to a whole link length);
+    * an obstacle touching the arm at the start or goal configuration is redrawn
+      (centre and radius both), at most ``max_redraws`` times per obstacle.
+    """
+
+    arm: Arm = Arm()
+    min_obstacles: int = 1
+    max_obstacles: int = 8
+    box: float = 1.2
+    min_radius: float = 0.05
+    max_radius: float = 0.25
+    max_redraws: int = 10_000
+
+    def __post_init__(self):
+        if not 0 <= self.min_obstacles <= self.max_obstacles:
+            raise ValueError(
+                f"need 0 <= min_obstacles <= max_obstacles, got {self.min_obstacles}, "
+                f"{self.max_obstacles}"
+            )
+        if not 0 < self.min_radius <= self.max_radius:
+            raise ValueError(
+                f"need 0 < min_radius <= max_radius, got {self.min_radius}, {self.max_radius}"
+            )
+        if not self.box > 0:
+            raise ValueError(f"box must be positive, got {self.box}")
+
+    def _touches_start_or_goal(self, centre: np.ndarray, radius: float) -> bool:
+        q = np.stack([self.arm.start_q, self.arm.goal_q])
+        return bool(
+            np.any(link_collisions(q, self.arm.lengths, centre[None, :], np.array([radius])))
+        )
+
+    def sample(self, seed: int, pool: str, problem_id: int) -> Problem:
+        """The problem ``problem_id`` of pool ``pool`` under ``seed`` (deterministic)."""
+        if problem_id < 0:
+            raise ValueError(f"problem_id must be non-negative, got {problem_id}")
+        g = keyed_rng(int(seed), str(pool), int(problem_id))
+        m = int(g.integers(self.min_obstacles, self.max_obstacles + 1))
+        centres = np.zeros((m, 2))
+        radii = np.zeros(m)
+        rejected = 0
+        for j in range(m):
+            for _ in range(self.max_redraws):
+                c = g.uniform(-self.box, self.box, size=2)
+                r = float(g.uniform(self.min_radius, self.max_radius))
+                if not self._touches_start_or_goal(c, r):
+                    break
+                rejected += 1
+            else:
+                raise RuntimeError(
+                    f"could not place obstacle {j} of problem {problem_id} "
+                    f"clear of start and goal in {self.max_redraws} draws"
+                )
+            centres[j] = c
+            radii[j] = r
+        return Problem(centres, radii, n_rejected=rejected)
+
+    def sample_many(self, seed: int, pool: str, problem_ids: Sequence[int]) -> list[Problem]:
+        return [self.sample(seed, pool, int(i)) for i in problem_ids]
+
+    def grid(self, n: int = 10) -> np.ndarray:
+        """The feature grid vertices (n*n, 2) over the task-space box, row-major in y then x."""
+        return feature_grid(self.box, n)
+
+
+def feature_grid(box: float = 1.2, n: int = 10) -> np.ndarray:
+    """n x n grid vertices spanning [-box, box]^2 (corners included), shape (n*n, 2).
+
+    Vertex ``i * n + j`` is at ``(x_j, y_i)``, so ``features.reshape(n, n)`` is an image with
+    rows along y (for a heat map use ``origin='lower'``).
+    """
+    if n < 2:
+        raise ValueError(f"the grid needs n >= 2 vertices per side, got {n}")
+    ticks = np.linspace(-box, box, n)
+    gx, gy = np.meshgrid(ticks, ticks)
+    return np.column_stack([gx.ravel(), gy.ravel()])
+
+
+def features(problems: Problem | Sequence[Problem], grid: np.ndarray | None = None) -> np.ndarray:
+    """Distance from each grid vertex to the nearest obstacle boundary, 0 inside an obstacle.
+
+    Returns (d,) for one problem or (n_problems, d) for a sequence, d = number of grid
+    vertices (100 for the default 10 x 10 grid). A problem without obstacles has no nearest
+    boundary: its features are +inf (rejected by the sampler, which draws >= 1 obstacle).
+    """
+    if grid is None:
+        grid = feature_grid()
+    grid = np.asarray(grid, dtype=np.float64)
+    if grid.ndim != 2 or grid.shape[1] != 2:
+        raise ValueError(f"grid must have shape (d, 2), got {grid.shape}")
+    single = isinstance(problems, Problem)
+    probs = [problems] if single else list(problems)
+    out = np.full((len(probs), grid.shape[0]), np.inf)
+    for i, p in enumerate(probs):
+        if p.n_obstacles:
+            diff = grid[:, None, :] - p.centres[None, :, :]
+            dist = np.sqrt(np.sum(diff * diff, axis=2)) - p.radii[None, :]
+            out[i] = np.maximum(dist.min(axis=1), 0.0)
+    return out[0] if single else out
+
+
+def pack_problems(problems: Sequence[Problem]) -> dict[str, np.ndarray]:
+    """Problems as padded arrays for .npz storage: centres (n, M, 2), radii (n, M), counts (n,).
+
+    Padding is NaN; ``n_rejected`` (n,) keeps the rejection counts.
+    """
+    n = len(problems)
+    m = max((p.n_obstacles for p in problems), default=0)
+    centres = np.full((n, m, 2), np.nan)
+    radii = np.full((n, m), np.nan)
+    counts = np.zeros(n, dtype=np.int64)
+    rejected = np.zeros(n, dtype=np.int64)
+    for i, p in enumerate(problems):
+        k = p.n_obstacles
+        centres[i, :k] = p.centres
+        radii[i, :k] = p.radii
+        counts[i] = k
+        rejected[i] = p.n_rejected
+    return {"centres": centres, "radii": radii, "counts": counts, "n_rejected": rejected}
+
+
+def unpack_problems(
+    centres: np.ndarray, radii: np.ndarray, counts: np.ndarray, n_rejected: np.ndarray | None = None
+) -> list[Problem]:
+    """Inverse of :func:`pack_problems`."""
+    centres = np.asarray(centres, dtype=np.float64)
+    radii = np.asarray(radii, dtype=np.float64)
+    counts = np.asarray(counts, dtype=np.int64)
+    n = counts.shape[0]
+    if centres.ndim != 3 or centres.shape[0] != n or centres.shape[2] != 2:
+        raise ValueError(f"centres must have shape ({n}, M, 2), got {centres.shape}")
+    if radii.shape != centres.shape[:2]:
+        raise ValueError(f"radii must have shape {centres.shape[:2]}, got {radii.shape}")
+    if np.any(counts < 0) or np.any(counts > centres.shape[1]):
+        raise ValueError("obstacle counts out of range of the padded arrays")
+    rej = np.zeros(n, dtype=np.int64) if n_rejected is None else np.asarray(n_rejected)
+    return [
+        Problem(
+            centres[i, : counts[i]].copy(), radii[i, : counts[i]].copy(), n_rejected=int(rej[i])
+        )
+        for i in range(n)
+    ]
+
+
+def pack_paths(paths: Sequence[np.ndarray | None]) -> dict[str, np.ndarray]:
+    """Ragged (m_i, 4) paths as ``path_points`` (sum m_i, 4) + ``path_offsets`` (n+1,).
+
+    ``None`` (an unsolved problem) is stored as an empty path.
+    """
+    arrays = [np.zeros((0, 4)) if p is None else np.asarray(p, dtype=np.float64) for p in paths]
+    for i, a in enumerate(arrays):
+        if a.ndim != 2 or a.shape[1] != 4:
+            raise ValueError(f"path {i} must have shape (m, 4), got {a.shape}")
+    offsets = np.zeros(len(arrays) + 1, dtype=np.int64)
+    offsets[1:] = np.cumsum([a.shape[0] for a in arrays])
+    points = np.concatenate(arrays) if arrays else np.zeros((0, 4))
+    return {"path_points": points, "path_offsets": offsets}
+
+
+def unpack_paths(path_points: np.ndarray, path_offsets: np.ndarray) -> list[np.ndarray | None]:
+    """Inverse of :func:`pack_paths` (empty paths come back as ``None``)."""
+    offsets = np.asarray(path_offsets, dtype=np.int64)
+    out: list[np.ndarray | None] = []
+    for a, b in zip(offsets[:-1], offsets[1:], strict=True):
+        out.append(np.array(path_points[a:b], dtype=np.float64) if b > a else None)
+    return out

@@ -1,0 +1,311 @@
+"""The motion study's pipeline steps as plain functions (the workflow scripts call these).
+
+Pools: ``library`` candidates (planned; the first ``n_library`` solved, in id order, form
+the library), ``train`` and ``test`` problems.  Every draw is keyed by (seed, pool, id) and
+every plan by (seed, "plan", candidate id), so shard and core counts never change a number.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections.abc import Sequence
+
+import numpy as np
+
+from primsel.motion.adaptation import AdaptParams, failure_rates
+from primsel.motion.arm import Arm, path_is_free
+from primsel.motion.planning import plan
+from primsel.motion.problems import (
+    Problem,
+    ProblemSampler,
+    feature_grid,
+    features,
+    pack_paths,
+    pack_problems,
+    unpack_paths,
+    unpack_problems,
+)
+from primsel.seeding import derive_seed, rng
+
+log = logging.getLogger(__name__)
+
+POOLS = ("library", "train", "test")
+#: stream names of the adaptation random numbers per cost split
+COST_STREAMS = {"train": "adapt-train", "test": "adapt-test"}
+
+
+def make_arm(arm_cfg: dict) -> Arm:
+    return Arm(
+        link_lengths=tuple(arm_cfg["link_lengths"]),
+        start=tuple(arm_cfg["start"]),
+        goal=tuple(arm_cfg["goal"]),
+    )
+
+
+def make_sampler(arm: Arm, problems_cfg: dict) -> ProblemSampler:
+    return ProblemSampler(
+        arm=arm,
+        min_obstacles=problems_cfg["min_obstacles"],
+        max_obstacles=problems_cfg["max_obstacles"],
+        box=problems_cfg["box"],
+        min_radius=problems_cfg["min_radius"],
+        max_radius=problems_cfg["max_radius"],
+    )
+
+
+def make_adapt_params(adapt_cfg: dict) -> AdaptParams:
+    keys = ("resolution", "sigma_deg", "taper", "merge_gap", "max_rounds", "length_cap")
+    return AdaptParams(**{k: adapt_cfg[k] for k in keys}, time_limit_s=adapt_cfg["time_limit_s"])
+
+
+# --------------------------------------------------------------------------- problems
+
+
+def sample_pools(sampler: ProblemSampler, seed: int, sizes: dict[str, int], grid_n: int) -> dict:
+    """Problems and features of every pool, as arrays for ``problems.npz``.
+
+    Keys ``{pool}_centres``, ``{pool}_radii``, ``{pool}_counts``, ``{pool}_n_rejected``,
+    ``{pool}_X`` (features) for pool in library (candidates), train, test; plus ``grid``.
+    """
+    grid = feature_grid(sampler.box, grid_n)
+    out: dict[str, np.ndarray] = {"grid": grid}
+    for pool, n in sizes.items():
+        problems = sampler.sample_many(seed, pool, range(n))
+        for key, arr in pack_problems(problems).items():
+            out[f"{pool}_{key}"] = arr
+        out[f"{pool}_X"] = features(problems, grid)
+        log.info(
+            "pool %s: %d problems, %d obstacles, %d rejected draws (touching start/goal)",
+            pool,
+            n,
+            int(out[f"{pool}_counts"].sum()),
+            int(out[f"{pool}_n_rejected"].sum()),
+        )
+    return out
+
+
+def pool_problems(arrays: dict, pool: str) -> list[Problem]:
+    return unpack_problems(
+        arrays[f"{pool}_centres"],
+        arrays[f"{pool}_radii"],
+        arrays[f"{pool}_counts"],
+        arrays[f"{pool}_n_rejected"],
+    )
+
+
+def shard_ranges(n: int, n_shards: int) -> list[range]:
+    """Contiguous, balanced index ranges (a fixed function of n and the shard count)."""
+    bounds = np.linspace(0, n, n_shards + 1).round().astype(int)
+    return [range(a, b) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
+
+
+# --------------------------------------------------------------------------- planning
+
+STATUS_CODES = {"solved": 0, "unsolved": 1, "invalid start or goal": 2, "failed verification": 3}
+
+
+def plan_shard(
+    problems: Sequence[Problem],
+    ids: Sequence[int],
+    arm: Arm,
+    seed: int,
+    planning_cfg: dict,
+    resolution: float,
+) -> dict[str, np.ndarray]:
+    """Plan candidate problems ``ids``; arrays for a planning shard file."""
+    results = []
+    t0 = time.perf_counter()
+    for n_done, i in enumerate(ids, start=1):
+        res = plan(
+            problems[i],
+            arm,
+            seed=derive_seed(seed, "plan", int(i)),
+            termination=planning_cfg["termination"],
+            time_limit_s=planning_cfg["time_limit_s"],
+            n_vertices=planning_cfg["n_vertices"],
+            resolution=resolution,
+            simplify=planning_cfg["simplify"],
+        )
+        results.append(res)
+        log.info(
+            "planned %d/%d (candidate %d): %s, %d vertices, cost %.3f, %.2f s",
+            n_done,
+            len(ids),
+            i,
+            res.status,
+            res.vertices,
+            res.cost,
+            res.seconds,
+        )
+    solved = np.array([r.solved and r.path is not None for r in results], dtype=bool)
+    log.info("shard: %d/%d solved in %.1f s", int(solved.sum()), len(ids), time.perf_counter() - t0)
+    return {
+        "ids": np.asarray(list(ids), dtype=np.int64),
+        "solved": solved,
+        "cost": np.array([r.cost for r in results], dtype=float),
+        "vertices": np.array([r.vertices for r in results], dtype=np.int64),
+        "seconds": np.array([r.seconds for r in results], dtype=float),
+        "repaired": np.array([r.repaired for r in results], dtype=bool),
+        "status": np.array([STATUS_CODES.get(r.status, 1) for r in results], dtype=np.int64),
+        **pack_paths([r.path if s else None for r, s in zip(results, solved, strict=True)]),
+    }
+
+
+def build_library(
+    shards: Sequence[dict], problems_arrays: dict, n_library: int, arm: Arm, resolution: float
+) -> tuple[dict, dict]:
+    """The first ``n_library`` solved candidates (in id order): library arrays and a summary."""
+    ids = np.concatenate([s["ids"] for s in shards])
+    order = np.argsort(ids, kind="stable")
+    ids = ids[order]
+    if not np.array_equal(ids, np.arange(ids.size)):
+        raise ValueError("planning shards do not cover the candidate ids exactly once")
+    solved = np.concatenate([s["solved"] for s in shards])[order]
+    paths = [p for s in shards for p in unpack_paths(s["path_points"], s["path_offsets"])]
+    paths = [paths[k] for k in order]
+    cols = {
+        k: np.concatenate([s[k] for s in shards])[order]
+        for k in ("cost", "vertices", "seconds", "repaired", "status")
+    }
+    chosen = np.flatnonzero(solved)[:n_library]
+    if chosen.size < n_library:
+        raise ValueError(
+            f"only {chosen.size} of {ids.size} candidate problems were solved, but the library "
+            f"needs {n_library}: raise motion.pools.library_candidates or the planning time"
+        )
+    candidates = pool_problems(problems_arrays, "library")
+    lib_problems = [candidates[i] for i in chosen]
+    lib_paths = [paths[i] for i in chosen]
+    for i, path in zip(chosen, lib_paths, strict=True):
+        prob = candidates[i]
+        if not path_is_free(path, resolution, arm.lengths, prob.centres, prob.radii):
+            raise AssertionError(f"stored path of candidate {i} is not collision-free at e")
+    library = {
+        "candidate_ids": chosen.astype(np.int64),
+        "X": problems_arrays["library_X"][chosen],
+        **{f"problem_{k}": v for k, v in pack_problems(lib_problems).items()},
+        **pack_paths(lib_paths),
+    }
+    status_names = {v: k for k, v in STATUS_CODES.items()}
+    considered = slice(0, int(chosen[-1]) + 1)  # the candidates up to the last one needed
+    summary = {
+        "n_candidates_planned": int(ids.size),
+        "n_candidates_considered": int(chosen[-1]) + 1,
+        "n_solved": int(solved.sum()),
+        "n_unsolved_discarded": int((~solved[considered]).sum()),
+        "status_counts": {
+            status_names[c]: int((cols["status"] == c).sum()) for c in np.unique(cols["status"])
+        },
+        "n_repaired": int(cols["repaired"].sum()),
+        "planning_seconds_mean": float(cols["seconds"].mean()),
+        "planning_seconds_solved_mean": float(cols["seconds"][solved].mean()),
+        "vertices_mean": float(cols["vertices"].mean()),
+        "path_cost_mean": float(np.nanmean(cols["cost"][solved])),
+        "library_size": int(n_library),
+    }
+    return library, summary
+
+
+def library_problems(library: dict) -> list[Problem]:
+    return unpack_problems(
+        library["problem_centres"],
+        library["problem_radii"],
+        library["problem_counts"],
+        library["problem_n_rejected"],
+    )
+
+
+# --------------------------------------------------------------------------- costs
+
+
+def cost_pairs(split: str, seed: int, n_problems: int, n_library: int, edges_per_problem: int):
+    """(problem ids, primitive ids) of a split's pairs, problem-major.
+
+    Training problems each get ``edges_per_problem`` distinct primitives drawn from
+    (seed, "motion-edges", problem id); test problems are paired with every primitive.
+    """
+    if split == "test":
+        prob = np.repeat(np.arange(n_problems), n_library)
+        prim = np.tile(np.arange(n_library), n_problems)
+        return prob, prim
+    if split != "train":
+        raise ValueError(f"split must be 'train' or 'test', got {split!r}")
+    m = min(edges_per_problem, n_library)
+    prim = np.concatenate(
+        [
+            np.sort(rng(seed, "motion-edges", i).choice(n_library, m, replace=False))
+            for i in range(n_problems)
+        ]
+    )
+    return np.repeat(np.arange(n_problems), m), prim
+
+
+def cost_shard(
+    paths: Sequence[np.ndarray],
+    problems: Sequence[Problem],
+    pair_problem: np.ndarray,
+    pair_primitive: np.ndarray,
+    *,
+    split: str,
+    seed: int,
+    n_trials: int,
+    params: AdaptParams,
+    arm: Arm,
+) -> tuple[dict, dict]:
+    """Failure rates of a shard of pairs: arrays for the shard file and timing stats."""
+    rates, st = failure_rates(
+        paths,
+        problems,
+        pair_problem,
+        pair_primitive,
+        n_trials=n_trials,
+        seed=seed,
+        stream=COST_STREAMS[split],
+        params=params,
+        arm=arm,
+    )
+    arrays = {
+        "pair_problem": np.asarray(pair_problem, dtype=np.int64),
+        "pair_primitive": np.asarray(pair_primitive, dtype=np.int64),
+        "rate": rates,
+        "colliding": st["colliding"],
+        "endpoint_collisions": st["endpoint_collisions"],
+        "cap_hits": st["cap_hits"],
+        "mean_rounds": st["mean_rounds"],
+        "mean_checks": st["mean_checks"],
+    }
+    timing = {
+        k: st[k]
+        for k in (
+            "n_pairs",
+            "n_colliding",
+            "trials",
+            "checks",
+            "seconds",
+            "trial_seconds",
+            "n_threads",
+        )
+    }
+    timing["seconds_per_check"] = (
+        st["trial_seconds"] / max(int(st["checks"]), 1) if st["trials"] else math.nan
+    )
+    return arrays, timing
+
+
+def assemble_cost_matrix(shards: Sequence[dict], n_problems: int, n_library: int) -> dict:
+    """Concatenate cost shards into (n_problems, n_library) matrices (NaN = no pair)."""
+    out = {k: np.full((n_problems, n_library), np.nan) for k in ("cost", "mean_checks")}
+    colliding = np.zeros((n_problems, n_library), dtype=bool)
+    seen = np.zeros((n_problems, n_library), dtype=np.int64)
+    for s in shards:
+        i, j = s["pair_problem"], s["pair_primitive"]
+        out["cost"][i, j] = s["rate"]
+        out["mean_checks"][i, j] = s["mean_checks"]
+        colliding[i, j] = s["colliding"] | s["endpoint_collisions"]
+        np.add.at(seen, (i, j), 1)
+    if seen.max(initial=0) > 1:
+        raise ValueError("a (problem, primitive) pair appears in more than one cost shard")
+    out["colliding"] = colliding
+    return out

@@ -1,0 +1,149 @@
+# Stage: the motion study (paper V.B): problems, the PRM* library, adaptation costs.
+
+
+rule motion_problems:
+    output:
+        problems=f"{MOTION_DIR}/problems.npz",
+        summary=f"{MOTION_DIR}/problems_summary.json",
+    log:
+        "results/logs/motion/seed{seed}/problems.log",
+    benchmark:
+        "results/benchmarks/motion/seed{seed}/problems.tsv"
+    conda:
+        ENV_FILE
+    threads: 1
+    params:
+        arm=MOTION["arm"],
+        problems=MOTION["problems"],
+        pools=MOTION["pools"],
+    script:
+        "../scripts/motion_problems.py"
+
+
+rule motion_plan_shard:
+    input:
+        problems=f"{MOTION_DIR}/problems.npz",
+    output:
+        shard=f"{MOTION_DIR}/plan/shard{{shard}}.npz",
+    log:
+        "results/logs/motion/seed{seed}/plan_shard{shard}.log",
+    benchmark:
+        "results/benchmarks/motion/seed{seed}/plan_shard{shard}.tsv"
+    conda:
+        ENV_FILE
+    threads: 1
+    params:
+        arm=MOTION["arm"],
+        planning={k: v for k, v in MOTION["planning"].items() if k != "shards"},
+        n_shards=MOTION["planning"]["shards"],
+        resolution=MOTION["adapt"]["resolution"],
+    script:
+        "../scripts/motion_plan.py"
+
+
+rule motion_library:
+    input:
+        problems=f"{MOTION_DIR}/problems.npz",
+        shards=expand(
+            f"{MOTION_DIR}/plan/shard{{shard}}.npz",
+            shard=range(MOTION["planning"]["shards"]),
+            allow_missing=True,
+        ),
+    output:
+        library=f"{MOTION_DIR}/library.npz",
+        summary=f"{MOTION_DIR}/planning_summary.json",
+    log:
+        "results/logs/motion/seed{seed}/library.log",
+    benchmark:
+        "results/benchmarks/motion/seed{seed}/library.tsv"
+    conda:
+        ENV_FILE
+    threads: 1
+    params:
+        arm=MOTION["arm"],
+        n_library=MOTION["pools"]["library"],
+        resolution=MOTION["adapt"]["resolution"],
+    script:
+        "../scripts/motion_library.py"
+
+
+rule motion_costs_shard:
+    input:
+        problems=f"{MOTION_DIR}/problems.npz",
+        library=f"{MOTION_DIR}/library.npz",
+    output:
+        costs=f"{MOTION_DIR}/costs/{{split}}_shard{{shard}}.npz",
+        timing=f"{MOTION_DIR}/costs/{{split}}_shard{{shard}}_timing.json",
+    log:
+        "results/logs/motion/seed{seed}/costs_{split}_shard{shard}.log",
+    benchmark:
+        "results/benchmarks/motion/seed{seed}/costs_{split}_shard{shard}.tsv"
+    wildcard_constraints:
+        split="train|test",
+    conda:
+        ENV_FILE
+    threads: 1
+    params:
+        arm=MOTION["arm"],
+        adapt={
+            k: v for k, v in MOTION["adapt"].items() if k not in ("shards", "n_trials")
+        },
+        n_trials=MOTION["adapt"]["n_trials"],
+        n_shards=MOTION["adapt"]["shards"],
+        edges_per_problem=MOTION["edges_per_problem"],
+    script:
+        "../scripts/motion_costs.py"
+
+
+rule motion_data:
+    input:
+        problems=f"{MOTION_DIR}/problems.npz",
+        library=f"{MOTION_DIR}/library.npz",
+        train=motion_cost_files("train", "costs"),
+        test=motion_cost_files("test", "costs"),
+        train_timing=motion_cost_files("train", "timing"),
+        test_timing=motion_cost_files("test", "timing"),
+    output:
+        data=f"{MOTION_DIR}/data.npz",
+        summary=f"{MOTION_DIR}/costs_summary.json",
+        timing=f"{MOTION_DIR}/costs_timing.json",
+    log:
+        "results/logs/motion/seed{seed}/data.log",
+    benchmark:
+        "results/benchmarks/motion/seed{seed}/data.tsv"
+    conda:
+        ENV_FILE
+    threads: 1
+    script:
+        "../scripts/motion_data.py"
+
+
+rule motion_adaptation_report:
+    input:
+        problems=f"results/motion/seed{MOTION_SEEDS[0]}/problems.npz",
+        library=f"results/motion/seed{MOTION_SEEDS[0]}/library.npz",
+    output:
+        report="results/motion/adaptation_report.md",
+        data="results/motion/adaptation_diagnostics.json",
+        png="results/figures/adaptation_histogram.png",
+        pdf="results/figures/adaptation_histogram.pdf",
+    log:
+        "results/logs/motion/adaptation_report.log",
+    benchmark:
+        "results/benchmarks/motion/adaptation_report.tsv"
+    conda:
+        ENV_FILE
+    threads: 2
+    params:
+        seed=MOTION_SEEDS[0],
+        arm=MOTION["arm"],
+        adapt={
+            k: v for k, v in MOTION["adapt"].items() if k not in ("shards", "n_trials")
+        },
+        n_trials=MOTION["adapt"]["n_trials"],
+        report=MOTION["report"],
+        nominal_adapt_s=MOTION["speedup"]["nominal_adapt_s"],
+        n_full_pairs=MOTION["pools"]["library"] * MOTION["pools"]["test"]
+        + MOTION["pools"]["train"] * MOTION["edges_per_problem"],
+    script:
+        "../scripts/motion_report.py"

@@ -1,0 +1,60 @@
+"""Adaptation failure rates (cost) of one shard of (primitive, problem) pairs."""
+
+import numpy as np
+
+from primsel.io import load_npz, save_npz, write_json
+from primsel.motion.problems import unpack_paths
+from primsel.motion.study import (
+    cost_pairs,
+    cost_shard,
+    make_adapt_params,
+    make_arm,
+    pool_problems,
+    shard_ranges,
+)
+from primsel.runtime import limit_threads, setup_logging
+
+log = setup_logging(snakemake.log[0])
+limit_threads(snakemake.threads)
+
+p = snakemake.params
+split, seed, shard = (
+    snakemake.wildcards.split,
+    int(snakemake.wildcards.seed),
+    int(snakemake.wildcards.shard),
+)
+library = load_npz(snakemake.input.library)
+paths = unpack_paths(library["path_points"], library["path_offsets"])
+problems = pool_problems(load_npz(snakemake.input.problems), split)
+prob, prim = cost_pairs(split, seed, len(problems), len(paths), p.edges_per_problem)
+mine = shard_ranges(len(problems), p.n_shards)[shard]
+keep = (prob >= mine.start) & (prob < mine.stop)
+log.info(
+    "%s shard %d: problems %d..%d, %d pairs x %d trials",
+    split,
+    shard,
+    mine.start,
+    mine.stop - 1,
+    int(keep.sum()),
+    p.n_trials,
+)
+arrays, timing = cost_shard(
+    paths,
+    problems,
+    prob[keep],
+    prim[keep],
+    split=split,
+    seed=seed,
+    n_trials=p.n_trials,
+    params=make_adapt_params(p.adapt),
+    arm=make_arm(p.arm),
+)
+save_npz(snakemake.output.costs, **arrays)
+write_json(snakemake.output.timing, timing)
+log.info(
+    "%d pairs evaluated (%d colliding at the first check, mean rate %.3f) in %.1f s",
+    timing["n_pairs"],
+    timing["n_colliding"],
+    float(np.mean(arrays["rate"])) if arrays["rate"].size else float("nan"),
+    timing["seconds"],
+)
