@@ -3,12 +3,20 @@
 import copy
 import json
 import shutil
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 import yaml
-from workflow_utils import REPO, make_workdir, planned_jobs, run_snakemake, write_config
+from workflow_utils import (
+    REPO,
+    make_workdir,
+    package_copy,
+    planned_jobs,
+    run_snakemake,
+    write_config,
+)
 
 pytestmark = pytest.mark.workflow
 
@@ -19,6 +27,10 @@ TINY = yaml.safe_load((REPO / "tests" / "data" / "tiny_config.yaml").read_text()
 def built(tmp_path_factory):
     """The tiny study, built once for the tests of this module."""
     work = make_workdir(tmp_path_factory.mktemp("tiny"), copy.deepcopy(TINY))
+    # The jobs import a private copy of the package, so a test can edit its code; the
+    # environment is remembered in the work folder for every later call.
+    env = package_copy(tmp_path_factory.mktemp("pkg"))
+    (work / ".env.json").write_text(json.dumps(env))
     run_snakemake(work)
     return work
 
@@ -196,7 +208,7 @@ def test_motion_outputs_have_the_documented_layout(built):
         np.testing.assert_allclose(
             costs * m["adapt"]["n_trials"], np.round(costs * m["adapt"]["n_trials"]), atol=1e-9
         )
-        assert z["path_offsets"].shape == (k + 1,)
+        assert z["primitive_path_offsets"].shape == (k + 1,)
         assert np.all(z["primitives"] >= 0)
     table = pd.read_csv(res / "tables" / "table3_motion.csv")
     assert set(table["learner"]) == set(TINY["learners"])
@@ -244,3 +256,30 @@ def test_motion_shard_count_does_not_change_the_costs(built, tmp_path):
     with np.load(src / "data.npz") as a, np.load(dst / "data.npz") as b:
         for key in ("train_cost", "test_cost", "train_mean_checks", "test_mean_checks"):
             np.testing.assert_array_equal(a[key], b[key])
+
+
+def test_editing_a_learner_module_reruns_exactly_its_jobs(built):
+    """Package code is a declared input: editing lmnn.py reruns the LMNN jobs only."""
+    env = json.loads((built / ".env.json").read_text())
+    path = Path(env["PYTHONPATH"]) / "primsel" / "learners" / "lmnn.py"
+    original = path.read_text()
+    path.write_text(original + "\n# an edit\n")
+    try:
+        jobs = planned_jobs(built)
+    finally:
+        path.write_text(original)
+    fits = {w for r, w in jobs if r in ("fit_learner", "motion_fit_learner")}
+    assert fits == {
+        f"dataset={d}, learner={lr}"
+        for d in ("basic", "noisy", "edges20")
+        for lr in ("lmnn_global", "lmnn_local")
+    } | {"learner=lmnn_global", "learner=lmnn_local"}
+    rules = {r for r, _ in jobs}
+    assert not rules & {
+        "synthetic_dataset",
+        "near_far_split",
+        "motion_costs_shard",
+        "motion_plan_shard",
+    }
+    assert "figure1" in rules  # the tiny figure 1 draws lmnn_global
+    assert planned_jobs(built) == []

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+import os
 import re
 import shutil
 import subprocess
@@ -31,10 +33,25 @@ def write_config(workdir: Path, config: dict) -> None:
     (workdir / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
 
 
-def run_snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
+def package_copy(tmp: Path) -> dict:
+    """Copy the package source to ``tmp`` and return an environment that imports it.
+
+    Workflow tests that edit package code edit this copy, never the checkout.
+    """
+    shutil.copytree(REPO / "src", tmp / "src", ignore=shutil.ignore_patterns("__pycache__"))
+    return {**os.environ, "PYTHONPATH": str(tmp / "src")}
+
+
+def run_snakemake(
+    workdir: Path, *args: str, check: bool = True, env: dict | None = None
+) -> subprocess.CompletedProcess:
+    saved = workdir / ".env.json"  # written by tests that run the jobs on a package copy
+    if env is None and saved.exists():
+        env = json.loads(saved.read_text())
     proc = subprocess.run(
         [SNAKEMAKE, "--cores", "2", *args],
         cwd=workdir,
+        env=env,
         capture_output=True,
         text=True,
         timeout=900,

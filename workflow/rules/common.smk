@@ -34,6 +34,46 @@ except ConfigError as err:
 
 
 ENV_FILE = "../../environment.yml"
+# Snakemake tracks only the script named in `script:`; every rule also takes the package
+# modules it runs as inputs, so editing a learner reruns exactly that learner's jobs.
+import primsel  # noqa: E402
+
+PKG = Path(primsel.__file__).parent
+LEARNER_MODULES = {
+    "random": ["simple"],
+    "euclidean": ["simple"],
+    "covariance_local": ["covariance"],
+    "kissme_global": ["covariance"],
+    "kissme_local": ["covariance"],
+    "lmnn_global": ["lmnn", "optim"],
+    "lmnn_local": ["lmnn", "optim"],
+    "direct_global": ["direct", "optim"],
+}
+
+
+def pkg(*modules):
+    """Paths of package modules (``"io"``, ``"motion/study"``) plus the shared job helpers."""
+    names = dict.fromkeys(["io", "runtime", *modules])
+    return [str(PKG / f"{m}.py") for m in names]
+
+
+def learner_code(*learners):
+    mods = ["learners/base", "nearfar", "evaluation"]
+    for name in learners:
+        mods += [f"learners/{m}" for m in LEARNER_MODULES[name]]
+    return pkg(*mods)
+
+
+MOTION_CODE = [
+    "motion/arm",
+    "motion/problems",
+    "motion/study",
+    "motion/planning",
+    "motion/adaptation",
+    "motion/rng",
+    "seeding",
+]
+
 LEARNERS = list(config["learners"])
 SYN = config["synthetic"]
 SYN_SEEDS = list(SYN["seeds"])

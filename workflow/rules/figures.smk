@@ -4,6 +4,7 @@
 rule synthetic_bar_chart:
     input:
         tables=expand("results/tables/{table}.csv", table=list(SYN_TABLES)),
+        code=pkg("plots", "tables"),
     output:
         png="results/figures/synthetic_losses.png",
         pdf="results/figures/synthetic_losses.pdf",
@@ -21,6 +22,9 @@ rule synthetic_bar_chart:
 
 
 rule figure1:
+    input:
+        code=learner_code(*config["figure1"]["learners"])
+        + pkg("figure1", "plots", "synthetic"),
     output:
         png="results/figures/figure1.png",
         pdf="results/figures/figure1.pdf",
@@ -47,6 +51,7 @@ rule figure2:
     input:
         library=f"results/motion/seed{MOTION_SEEDS[0]}/library.npz",
         problems=f"results/motion/seed{MOTION_SEEDS[0]}/problems.npz",
+        code=pkg("motion/report", "motion/study", "motion/arm", "plots"),
     output:
         png="results/figures/figure2.png",
         pdf="results/figures/figure2.pdf",

@@ -6,6 +6,7 @@
 rule near_far_split:
     input:
         data=expand("results/synthetic/{{dataset}}/seed{seed}/data.npz", seed=SYN_SEEDS),
+        code=pkg("nearfar"),
     output:
         split=expand(
             "results/synthetic/{{dataset}}/seed{seed}/split.npz", seed=SYN_SEEDS
@@ -32,6 +33,7 @@ rule fit_learner:
         split=expand(
             "results/synthetic/{{dataset}}/seed{seed}/split.npz", seed=SYN_SEEDS
         ),
+        code=lambda wc: learner_code(wc.learner),
     output:
         evals=expand(
             "results/synthetic/{{dataset}}/seed{seed}/{{learner}}/eval.json",
@@ -61,6 +63,7 @@ rule fit_learner:
 use rule near_far_split as motion_near_far_split with:
     input:
         data=expand("results/motion/seed{seed}/data.npz", seed=MOTION_SEEDS),
+        code=pkg("nearfar"),
     output:
         split=expand("results/motion/seed{seed}/split.npz", seed=MOTION_SEEDS),
         summary="results/motion/split_summary.json",
@@ -78,6 +81,7 @@ use rule fit_learner as motion_fit_learner with:
     input:
         data=expand("results/motion/seed{seed}/data.npz", seed=MOTION_SEEDS),
         split=expand("results/motion/seed{seed}/split.npz", seed=MOTION_SEEDS),
+        code=lambda wc: learner_code(wc.learner),
     output:
         evals=expand(
             "results/motion/seed{seed}/{{learner}}/eval.json", seed=MOTION_SEEDS

@@ -2,6 +2,8 @@
 
 
 rule motion_problems:
+    input:
+        code=pkg(*MOTION_CODE),
     output:
         problems=f"{MOTION_DIR}/problems.npz",
         summary=f"{MOTION_DIR}/problems_summary.json",
@@ -23,6 +25,7 @@ rule motion_problems:
 rule motion_plan_shard:
     input:
         problems=f"{MOTION_DIR}/problems.npz",
+        code=pkg(*MOTION_CODE),
     output:
         shard=f"{MOTION_DIR}/plan/shard{{shard}}.npz",
     log:
@@ -49,6 +52,7 @@ rule motion_library:
             shard=range(MOTION["planning"]["shards"]),
             allow_missing=True,
         ),
+        code=pkg(*MOTION_CODE),
     output:
         library=f"{MOTION_DIR}/library.npz",
         summary=f"{MOTION_DIR}/planning_summary.json",
@@ -71,6 +75,7 @@ rule motion_costs_shard:
     input:
         problems=f"{MOTION_DIR}/problems.npz",
         library=f"{MOTION_DIR}/library.npz",
+        code=pkg(*MOTION_CODE),
     output:
         costs=f"{MOTION_DIR}/costs/{{split}}_shard{{shard}}.npz",
         timing=f"{MOTION_DIR}/costs/{{split}}_shard{{shard}}_timing.json",
@@ -103,6 +108,7 @@ rule motion_data:
         test=motion_cost_files("test", "costs"),
         train_timing=motion_cost_files("train", "timing"),
         test_timing=motion_cost_files("test", "timing"),
+        code=pkg(*MOTION_CODE),
     output:
         data=f"{MOTION_DIR}/data.npz",
         summary=f"{MOTION_DIR}/costs_summary.json",
@@ -122,6 +128,7 @@ rule motion_adaptation_report:
     input:
         problems=f"results/motion/seed{MOTION_SEEDS[0]}/problems.npz",
         library=f"results/motion/seed{MOTION_SEEDS[0]}/library.npz",
+        code=pkg(*MOTION_CODE, "motion/report", "motion/adaptation_reference"),
     output:
         report="results/motion/adaptation_report.md",
         data="results/motion/adaptation_diagnostics.json",

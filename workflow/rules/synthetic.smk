@@ -2,6 +2,8 @@
 
 
 rule synthetic_dataset:
+    input:
+        code=pkg("synthetic", "seeding"),
     output:
         data=expand("results/synthetic/{{dataset}}/seed{seed}/data.npz", seed=SYN_SEEDS),
     log:

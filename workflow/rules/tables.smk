@@ -10,6 +10,7 @@ rule synthetic_table:
             learner=LEARNERS,
         ),
         paper="workflow/resources/paper_results.csv",
+        code=pkg("tables"),
     output:
         csv="results/tables/{table}.csv",
         md="results/tables/{table}.md",
@@ -42,6 +43,7 @@ use rule synthetic_table as motion_table with:
             learner=LEARNERS,
         ),
         paper="workflow/resources/paper_results.csv",
+        code=pkg("tables"),
     output:
         csv="results/tables/table3_motion.csv",
         md="results/tables/table3_motion.md",
@@ -69,6 +71,7 @@ rule speedup:
             seed=MOTION_SEEDS[0],
             learner=LEARNERS,
         ),
+        code=learner_code(*LEARNERS) + pkg("motion/report", "plots", "tables"),
     output:
         csv="results/tables/speedup.csv",
         md="results/tables/speedup.md",

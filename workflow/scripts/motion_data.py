@@ -15,8 +15,9 @@ k = library["X"].shape[0]
 out = {
     "primitives": library["X"],
     "primitive_candidate_ids": library["candidate_ids"],
-    "path_points": library["path_points"],
-    "path_offsets": library["path_offsets"],
+    # ragged paths, packed: path j is primitive_path_points[offsets[j]:offsets[j + 1]]
+    "primitive_path_points": library["path_points"],
+    "primitive_path_offsets": library["path_offsets"],
     "grid": problems["grid"],
 }
 for key in ("centres", "radii", "counts"):

@@ -214,7 +214,13 @@ class PrimitiveSelector:
         with np.load(path, allow_pickle=False) as z:
             meta = json.loads(str(z["__meta__"]))
             arrays = {k: z[k] for k in z.files if k != "__meta__"}
-        klass = LEARNERS[meta["learner"]]
+        name = meta["learner"]
+        if name in LEARNERS:
+            klass = LEARNERS[name]
+        else:  # the extra baselines (not the paper's learners) have their own registry
+            from primsel.baselines import FEATURE_BASELINES
+
+            klass = FEATURE_BASELINES[name]
         if cls is not PrimitiveSelector and not issubclass(klass, cls):
             raise TypeError(f"{path} holds a {klass.__name__}, not a {cls.__name__}")
         obj = klass(**meta["params"])
