@@ -27,7 +27,9 @@ test: bootstrap
 	$(BIN)/pytest -n $(CORES) --dist loadfile
 
 lint: bootstrap
-	$(BIN)/ruff check src tests workflow/scripts benchmarks
+	$(BIN)/ruff check src tests workflow/scripts benchmarks analysis
+	$(BIN)/ruff format --check src tests workflow/scripts benchmarks analysis
+	$(BIN)/snakefmt --check Snakefile workflow/rules
 	$(BIN)/snakemake --lint
 
 bench: bootstrap

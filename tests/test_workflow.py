@@ -283,3 +283,43 @@ def test_editing_a_learner_module_reruns_exactly_its_jobs(built):
     }
     assert "figure1" in rules  # the tiny figure 1 draws lmnn_global
     assert planned_jobs(built) == []
+
+
+# Files whose content is a measurement of time (or shows one); all others must be identical.
+TIMING_FILES = (
+    "_timing.json",
+    "_fit_seconds.csv",
+    "speedup_measured.csv",
+    "speedup.md",
+    "speedup.png",
+    "speedup.pdf",
+)
+
+
+def test_two_clean_runs_give_identical_outputs(built, tmp_path):
+    """A second clean run, on 1 core instead of 2: identical tables, data and models."""
+    work = make_workdir(tmp_path, copy.deepcopy(TINY))
+    run_snakemake(work, "--cores", "1")
+    files = sorted(
+        p.relative_to(built)
+        for p in (built / "results").rglob("*")
+        if p.is_file() and not {"logs", "benchmarks"} & set(p.parts)
+    )
+    assert len(files) > 100
+    compared = 0
+    for rel in files:
+        if rel.name.endswith(TIMING_FILES):
+            continue
+        a, b = (built / rel).read_bytes(), (work / rel).read_bytes()
+        if rel.name == "eval.json":  # identical but for the fit's wall time
+            ja, jb = json.loads(a), json.loads(b)
+            for j in (ja, jb):
+                j.pop("fit_seconds")
+                j["fit_report"] = {
+                    k: v for k, v in j["fit_report"].items() if not k.endswith("_seconds")
+                }
+            assert ja == jb, rel
+        else:
+            assert a == b, rel
+        compared += 1
+    assert compared > 100

@@ -28,6 +28,7 @@ rule motion_plan_shard:
         code=pkg(*MOTION_CODE),
     output:
         shard=f"{MOTION_DIR}/plan/shard{{shard}}.npz",
+        timing=f"{MOTION_DIR}/plan/shard{{shard}}_timing.json",
     log:
         "results/logs/motion/seed{seed}/plan_shard{shard}.log",
     benchmark:
@@ -52,10 +53,16 @@ rule motion_library:
             shard=range(MOTION["planning"]["shards"]),
             allow_missing=True,
         ),
+        timings=expand(
+            f"{MOTION_DIR}/plan/shard{{shard}}_timing.json",
+            shard=range(MOTION["planning"]["shards"]),
+            allow_missing=True,
+        ),
         code=pkg(*MOTION_CODE),
     output:
         library=f"{MOTION_DIR}/library.npz",
         summary=f"{MOTION_DIR}/planning_summary.json",
+        timing=f"{MOTION_DIR}/planning_timing.json",
     log:
         "results/logs/motion/seed{seed}/library.log",
     benchmark:

@@ -65,7 +65,7 @@ rule speedup:
     input:
         data=f"results/motion/seed{MOTION_SEEDS[0]}/data.npz",
         timing=f"results/motion/seed{MOTION_SEEDS[0]}/costs_timing.json",
-        planning=f"results/motion/seed{MOTION_SEEDS[0]}/planning_summary.json",
+        planning=f"results/motion/seed{MOTION_SEEDS[0]}/planning_timing.json",
         models=expand(
             "results/motion/seed{seed}/{learner}/model.npz",
             seed=MOTION_SEEDS[0],
@@ -74,6 +74,7 @@ rule speedup:
         code=learner_code(*LEARNERS) + pkg("motion/report", "plots", "tables"),
     output:
         csv="results/tables/speedup.csv",
+        measured="results/tables/speedup_measured.csv",
         md="results/tables/speedup.md",
         png="results/figures/speedup.png",
         pdf="results/figures/speedup.pdf",

@@ -1,6 +1,6 @@
 """Plan one shard of the library candidates with OMPL PRM*."""
 
-from primsel.io import load_npz, save_npz
+from primsel.io import load_npz, save_npz, write_json
 from primsel.motion.study import make_arm, plan_shard, pool_problems, shard_ranges
 from primsel.runtime import limit_threads, setup_logging
 
@@ -11,7 +11,8 @@ p = snakemake.params
 problems = pool_problems(load_npz(snakemake.input.problems), "library")
 ids = shard_ranges(len(problems), p.n_shards)[int(snakemake.wildcards.shard)]
 log.info("planning candidates %d..%d with %s", ids.start, ids.stop - 1, p.planning)
-arrays = plan_shard(
+arrays, timing = plan_shard(
     problems, ids, make_arm(p.arm), int(snakemake.wildcards.seed), p.planning, p.resolution
 )
 save_npz(snakemake.output.shard, **arrays)
+write_json(snakemake.output.timing, timing)

@@ -28,7 +28,10 @@ for name, model_path in zip(p.learners, snakemake.input.models, strict=True):
 plan_s = planning["planning_seconds_solved_mean"]
 rows = speedup_rows(p.learners, fail, adapt_s, plan_s, p.nominal_adapt_s, p.nominal_plan_s)
 df = pd.DataFrame(rows)
-write_csv(snakemake.output.csv, df)
+# The formula's columns are a function of the data; measured times vary run to run.
+nominal = ["learner", "failure_rate", "expected_s_nominal", "speedup_nominal"]
+write_csv(snakemake.output.csv, df[nominal])
+write_csv(snakemake.output.measured, df.drop(columns=nominal[1:]))
 md = markdown_table(
     [
         "Learner",

@@ -194,11 +194,9 @@ class PrimitiveSelector:
     def save(self, path) -> None:
         """Save parameters and fitted state to an ``.npz`` file."""
         self._check_fitted()
-        meta = {
-            "learner": self.name,
-            "params": self.get_params(),
-            "fit_report": self.fit_report_,
-        }
+        # Wall times stay out of the model file, so refitting gives an identical file.
+        report = {k: v for k, v in self.fit_report_.items() if not k.endswith("_seconds")}
+        meta = {"learner": self.name, "params": self.get_params(), "fit_report": report}
         save_npz(
             path,
             __meta__=np.array(json.dumps(meta, default=json_default, sort_keys=True)),

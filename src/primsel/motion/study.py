@@ -113,8 +113,12 @@ def plan_shard(
     seed: int,
     planning_cfg: dict,
     resolution: float,
-) -> dict[str, np.ndarray]:
-    """Plan candidate problems ``ids``; arrays for a planning shard file."""
+) -> tuple[dict[str, np.ndarray], dict]:
+    """Plan candidate problems ``ids``: arrays for a planning shard file, and its timings.
+
+    Wall times are returned apart so that the shard file is identical between runs (with
+    ``termination: vertices``).
+    """
     results = []
     t0 = time.perf_counter()
     for n_done, i in enumerate(ids, start=1):
@@ -141,22 +145,31 @@ def plan_shard(
         )
     solved = np.array([r.solved and r.path is not None for r in results], dtype=bool)
     log.info("shard: %d/%d solved in %.1f s", int(solved.sum()), len(ids), time.perf_counter() - t0)
+    timing = {"ids": [int(i) for i in ids], "seconds": [float(r.seconds) for r in results]}
     return {
         "ids": np.asarray(list(ids), dtype=np.int64),
         "solved": solved,
         "cost": np.array([r.cost for r in results], dtype=float),
         "vertices": np.array([r.vertices for r in results], dtype=np.int64),
-        "seconds": np.array([r.seconds for r in results], dtype=float),
         "repaired": np.array([r.repaired for r in results], dtype=bool),
         "status": np.array([STATUS_CODES.get(r.status, 1) for r in results], dtype=np.int64),
         **pack_paths([r.path if s else None for r, s in zip(results, solved, strict=True)]),
-    }
+    }, timing
 
 
 def build_library(
-    shards: Sequence[dict], problems_arrays: dict, n_library: int, arm: Arm, resolution: float
-) -> tuple[dict, dict]:
-    """The first ``n_library`` solved candidates (in id order): library arrays and a summary."""
+    shards: Sequence[dict],
+    problems_arrays: dict,
+    n_library: int,
+    arm: Arm,
+    resolution: float,
+    timings: Sequence[dict] = (),
+) -> tuple[dict, dict, dict]:
+    """The first ``n_library`` solved candidates (in id order).
+
+    Returns the library arrays, a summary of counts, and the planning timings (from the
+    shards' ``timings``; kept apart because wall times differ between runs).
+    """
     ids = np.concatenate([s["ids"] for s in shards])
     order = np.argsort(ids, kind="stable")
     ids = ids[order]
@@ -167,7 +180,7 @@ def build_library(
     paths = [paths[k] for k in order]
     cols = {
         k: np.concatenate([s[k] for s in shards])[order]
-        for k in ("cost", "vertices", "seconds", "repaired", "status")
+        for k in ("cost", "vertices", "repaired", "status")
     }
     chosen = np.flatnonzero(solved)[:n_library]
     if chosen.size < n_library:
@@ -199,13 +212,20 @@ def build_library(
             status_names[c]: int((cols["status"] == c).sum()) for c in np.unique(cols["status"])
         },
         "n_repaired": int(cols["repaired"].sum()),
-        "planning_seconds_mean": float(cols["seconds"].mean()),
-        "planning_seconds_solved_mean": float(cols["seconds"][solved].mean()),
         "vertices_mean": float(cols["vertices"].mean()),
         "path_cost_mean": float(np.nanmean(cols["cost"][solved])),
         "library_size": int(n_library),
     }
-    return library, summary
+    seconds = np.full(ids.size, np.nan)
+    for t in timings:
+        seconds[np.asarray(t["ids"], dtype=np.int64)] = t["seconds"]
+    timing = {
+        "planning_seconds_mean": float(np.nanmean(seconds)) if timings else float("nan"),
+        "planning_seconds_solved_mean": float(np.nanmean(seconds[solved]))
+        if timings
+        else float("nan"),
+    }
+    return library, summary, timing
 
 
 def library_problems(library: dict) -> list[Problem]:
