@@ -88,6 +88,33 @@ figure1:
   noise_value: 0.5          # value of the irrelevant coordinate on the drawn plane
   learners: [euclidean, direct_global, kissme_local, lmnn_global, lmnn_local]
 
+# Ablation sweeps (synthetic study): each varies one parameter of one dataset over a list of
+# values; results/sweeps/{sweep}/{param}~{value}/ holds one cell, results/sweeps/{sweep}/ the
+# combined table and plot. Parameters: eps, alpha, noise_dims, n_train, n_test,
+# edge_fraction, mu, margin, reg, max_iter. Adding a value runs only its cell.
+# Give sweeps in a --configfile (lists given with --config arrive as strings).
+sweeps:
+  eps:
+    dataset: noisy
+    param: eps
+    values: [0.0, 0.05, 0.1, 0.2, 0.5]
+    learners: [euclidean, direct_global, covariance_local, kissme_local, lmnn_global, lmnn_local]
+  alpha:
+    dataset: basic
+    param: alpha
+    values: [1.0, 2.0, 3.0, 5.0, 8.0]
+    learners: [euclidean, direct_global, covariance_local, kissme_local, lmnn_global, lmnn_local]
+  n_train:
+    dataset: noisy
+    param: n_train
+    values: [100, 300, 1000, 3000]
+    learners: [euclidean, direct_global, covariance_local, kissme_local, lmnn_global, lmnn_local]
+  lmnn_mu:
+    dataset: noisy
+    param: mu
+    values: [0.1, 0.5, 0.9]
+    learners: [euclidean, lmnn_global, lmnn_local]
+
 # Motion study (paper V.B, Table III, Figure 2, the speedup).
 motion:
   seeds: [0]                # replicates (each plans its own library)

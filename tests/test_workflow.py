@@ -132,6 +132,8 @@ def test_changing_one_learner_parameter_reruns_only_its_jobs(built):
         "motion_table",
         "speedup",
         "synthetic_bar_chart",
+        "sweep_cell",  # the tiny eps sweep evaluates kissme_local too
+        "sweep_table",
         "all",
     }
 
@@ -174,6 +176,28 @@ def test_invalid_config_fails_before_any_job_with_the_key(tmp_path, mutate, key)
     assert proc.returncode != 0
     assert key in proc.stdout + proc.stderr
     assert not (work / "results").exists()
+
+
+def test_sweep_table_and_adding_a_value_runs_only_its_cell(built):
+    table = pd.read_csv(built / "results" / "sweeps" / "eps" / "table.csv")
+    assert sorted(table["value"].unique()) == [0.0, 0.2]
+    assert set(table["learner"]) == {"euclidean", "kissme_local"}
+    assert (table["n_seeds"] == 2).all()
+    cells = pd.read_csv(built / "results" / "sweeps" / "eps" / "eps~0.2" / "evals.csv")
+    assert len(cells) == 2 * 2 and (cells["value"] == 0.2).all()
+    # Euclidean does not use the split: eps cannot change its loss
+    e = table[table["learner"] == "euclidean"]["test_loss_mean"].to_numpy()
+    assert e[0] == pytest.approx(e[1])
+    cfg = copy.deepcopy(TINY)
+    cfg["sweeps"]["eps"]["values"].append(0.5)
+    write_config(built, cfg)
+    try:
+        jobs = planned_jobs(built)
+    finally:
+        write_config(built, TINY)
+    assert jobs == sorted(
+        [("sweep_cell", "sweep=eps, cell=eps~0.5"), ("sweep_table", "sweep=eps"), ("all", "")]
+    )
 
 
 # --------------------------------------------------------------------------- motion study

@@ -40,6 +40,13 @@ def check_learner_params(learner_params: dict) -> None:
 def check_config(config: dict) -> None:
     """Raise :class:`ConfigError` for the first semantic problem found."""
     check_learner_params(config.get("learner_params", {}))
+    for name, sweep in (config.get("sweeps") or {}).items():
+        datasets = set((config.get("synthetic") or {}).get("datasets", {}))
+        if sweep["dataset"] not in datasets:
+            raise ConfigError(
+                f"sweeps.{name}.dataset: unknown dataset {sweep['dataset']!r}; defined in "
+                f"synthetic.datasets: {', '.join(sorted(datasets))}"
+            )
     motion = config.get("motion")
     if motion:
         check_motion(motion)

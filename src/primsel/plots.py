@@ -86,3 +86,27 @@ def plot_loss_bars(tables: dict[str, pd.DataFrame], png, pdf=None, metric="test_
     axes.flat[-1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     fig.tight_layout()
     save_figure(fig, png, pdf)
+
+
+def plot_sweep(table: pd.DataFrame, param: str, title: str, png, pdf=None) -> None:
+    """Test loss (mean ± std over seeds) against the swept value, one line per learner."""
+    fig, ax = plt.subplots(figsize=(6.5, 4.0))
+    for i, learner in enumerate(dict.fromkeys(table["learner"])):
+        sub = table[table["learner"] == learner].sort_values("value")
+        ax.errorbar(
+            sub["value"],
+            sub["test_loss_mean"],
+            yerr=sub["test_loss_std"],
+            marker="o",
+            capsize=3,
+            label=LEARNER_LABELS.get(learner, learner),
+            color=plt.get_cmap("tab10")(i % 10),
+        )
+    ax.set_xlabel(param)
+    ax.set_ylabel("test loss")
+    ax.set_yscale("log")
+    ax.set_title(title, fontsize=10)
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    save_figure(fig, png, pdf)

@@ -32,6 +32,12 @@ figure1:
   grid: 16
   noise_value: 0.5
   learners: [euclidean, lmnn_global]
+sweeps:
+  eps:
+    dataset: noisy
+    param: eps
+    values: [0.0, 0.2]
+    learners: [euclidean, kissme_local]
 motion:
   seeds: [0]
   arm:

@@ -57,11 +57,12 @@ def pkg(*modules):
     return [str(PKG / f"{m}.py") for m in names]
 
 
-def learner_code(*learners):
+def learner_code(*learners, extra=()):
+    """Package modules of the given learners (and of ``extra`` modules), no duplicates."""
     mods = ["learners/base", "nearfar", "evaluation"]
     for name in learners:
         mods += [f"learners/{m}" for m in LEARNER_MODULES[name]]
-    return pkg(*mods)
+    return pkg(*mods, *extra)
 
 
 MOTION_CODE = [
@@ -133,3 +134,46 @@ def motion_cost_files(split, kind):
         shard=range(MOTION["adapt"]["shards"]),
         allow_missing=True,
     )
+
+
+# Ablation sweeps: one Paramspace per sweep; a cell is one value ("param~value").
+import pandas as pd  # noqa: E402
+from snakemake.utils import Paramspace  # noqa: E402
+
+SWEEPS = config.get("sweeps") or {}
+SWEEP_SPACES = {
+    name: Paramspace(pd.DataFrame({s["param"]: s["values"]}))
+    for name, s in SWEEPS.items()
+}
+SWEEP_CELLS = {
+    name: dict(zip(space.instance_patterns, SWEEPS[name]["values"]))
+    for name, space in SWEEP_SPACES.items()
+}
+
+
+def sweep_cell_setup(wildcards):
+    """Everything one sweep cell computes from: a changed value reruns that cell only."""
+    sweep = SWEEPS[wildcards.sweep]
+    dataset = {
+        **SYN["datasets"][sweep["dataset"]],
+        "n_primitives": SYN["n_primitives"],
+        "dim": SYN["dim"],
+    }
+    return {
+        "param": sweep["param"],
+        "value": SWEEP_CELLS[wildcards.sweep][wildcards.cell],
+        "spec": dataset,
+        "eps": config["near_far"]["eps"],
+        "seeds": SYN_SEEDS,
+        "learner_params": {
+            name: config["learner_params"].get(name, {}) for name in sweep["learners"]
+        },
+    }
+
+
+def sweep_targets():
+    return [
+        f"results/sweeps/{name}/{kind}"
+        for name in SWEEPS
+        for kind in ("table.csv", "plot.png")
+    ]

@@ -6,7 +6,11 @@ rule synthetic_bar_chart:
         tables=expand("results/tables/{table}.csv", table=list(SYN_TABLES)),
         code=pkg("plots", "tables"),
     output:
-        png="results/figures/synthetic_losses.png",
+        png=report(
+            "results/figures/synthetic_losses.png",
+            caption="../report/synthetic_losses.rst",
+            category="Synthetic study",
+        ),
         pdf="results/figures/synthetic_losses.pdf",
     log:
         "results/logs/figures/synthetic_losses.log",
@@ -23,10 +27,15 @@ rule synthetic_bar_chart:
 
 rule figure1:
     input:
-        code=learner_code(*config["figure1"]["learners"])
-        + pkg("figure1", "plots", "synthetic"),
+        code=learner_code(
+            *config["figure1"]["learners"], extra=("figure1", "plots", "synthetic")
+        ),
     output:
-        png="results/figures/figure1.png",
+        png=report(
+            "results/figures/figure1.png",
+            caption="../report/figure1.rst",
+            category="Synthetic study",
+        ),
         pdf="results/figures/figure1.pdf",
         data="results/figures/figure1_data.npz",
     log:
@@ -53,7 +62,11 @@ rule figure2:
         problems=f"results/motion/seed{MOTION_SEEDS[0]}/problems.npz",
         code=pkg("motion/report", "motion/study", "motion/arm", "plots"),
     output:
-        png="results/figures/figure2.png",
+        png=report(
+            "results/figures/figure2.png",
+            caption="../report/figure2.rst",
+            category="Motion study",
+        ),
         pdf="results/figures/figure2.pdf",
     log:
         "results/logs/figures/figure2.log",

@@ -139,7 +139,11 @@ rule motion_adaptation_report:
     output:
         report="results/motion/adaptation_report.md",
         data="results/motion/adaptation_diagnostics.json",
-        png="results/figures/adaptation_histogram.png",
+        png=report(
+            "results/figures/adaptation_histogram.png",
+            caption="../report/adaptation.rst",
+            category="Motion study",
+        ),
         pdf="results/figures/adaptation_histogram.pdf",
     log:
         "results/logs/motion/adaptation_report.log",

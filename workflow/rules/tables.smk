@@ -12,7 +12,12 @@ rule synthetic_table:
         paper="workflow/resources/paper_results.csv",
         code=pkg("tables"),
     output:
-        csv="results/tables/{table}.csv",
+        csv=report(
+            "results/tables/{table}.csv",
+            caption="../report/table.rst",
+            category="Tables",
+            subcategory="synthetic",
+        ),
         md="results/tables/{table}.md",
         vs_paper="results/tables/{table}_vs_paper.md",
         fit_seconds="results/tables/{table}_fit_seconds.csv",
@@ -45,7 +50,12 @@ use rule synthetic_table as motion_table with:
         paper="workflow/resources/paper_results.csv",
         code=pkg("tables"),
     output:
-        csv="results/tables/table3_motion.csv",
+        csv=report(
+            "results/tables/table3_motion.csv",
+            caption="../report/table.rst",
+            category="Tables",
+            subcategory="motion",
+        ),
         md="results/tables/table3_motion.md",
         vs_paper="results/tables/table3_motion_vs_paper.md",
         fit_seconds="results/tables/table3_motion_fit_seconds.csv",
@@ -71,12 +81,16 @@ rule speedup:
             seed=MOTION_SEEDS[0],
             learner=LEARNERS,
         ),
-        code=learner_code(*LEARNERS) + pkg("motion/report", "plots", "tables"),
+        code=learner_code(*LEARNERS, extra=("motion/report", "plots", "tables")),
     output:
         csv="results/tables/speedup.csv",
         measured="results/tables/speedup_measured.csv",
         md="results/tables/speedup.md",
-        png="results/figures/speedup.png",
+        png=report(
+            "results/figures/speedup.png",
+            caption="../report/speedup.rst",
+            category="Motion study",
+        ),
         pdf="results/figures/speedup.pdf",
     log:
         "results/logs/tables/speedup.log",

@@ -76,6 +76,28 @@ properties:
         type: array
         minItems: 1
         items: {$ref: "#/$defs/learner_name"}
+  sweeps:
+    type: object
+    propertyNames: {pattern: "^[a-z][a-z0-9_]*$"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [dataset, param, values, learners]
+      properties:
+        dataset: {type: string}
+        param:
+          type: string
+          enum: [eps, alpha, noise_dims, n_train, n_test, edge_fraction, mu, margin, reg, max_iter]
+        values:
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: {type: number}
+          description: "numbers (use --configfile: lists given with --config arrive as strings)"
+        learners:
+          type: array
+          minItems: 1
+          items: {$ref: "#/$defs/learner_name"}
   motion:
     type: object
     additionalProperties: false

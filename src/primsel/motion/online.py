@@ -1,0 +1,536 @@
+"""The measured online pipeline: select, adapt once, plan from scratch on failure (issue 4.4).
+
+Not in the paper.  The paper's five-fold speedup is a formula with nominal times (0.1 s per
+adaptation, 1 s per plan); this module runs the pipeline and times every stage per problem:
+
+1. **select** a primitive (one query, wall time of the call);
+2. **adapt** it once (:func:`primsel.motion.adaptation.adapt_once`: one trial with the
+   study's round budget, ``AdaptParams``);
+3. on failure, **plan from scratch** (PRM* for ``plan_time_s``, the paper's baseline, or
+   RRTConnect to its first solution).
+
+:func:`run_planner_baseline` plans the same problems from scratch, for the comparison.
+
+Readings and choices:
+
+* Random numbers: the adaptation trial is keyed by (seed, ``stream``, problem id, primitive
+  id, ``trial``); the default stream ``"online"`` differs from the cost streams, so the
+  online attempt is a fresh trial, not one of the 100 that estimated the failure rates.
+  The planners are seeded per problem with ``derive_seed(seed, "online-plan", problem id)``,
+  the same in the fallback and in the baseline, so a fallback plan *is* the baseline plan of
+  that problem (up to PRM*'s timing nondeterminism).
+* Times are wall clock (``time.perf_counter``) around each stage, including its Python
+  overhead; one untimed warm-up per run loads the numba kernels and OMPL first, so no
+  problem pays for compilation or imports.
+* Selection is a callable ``select(i) -> primitive index`` (``i`` = position in
+  ``problems``), so feature-space selectors and collision-count selectors (which need the
+  geometry) run through the same loop; :func:`make_select_fn` builds it.
+* RRTConnect: OMPL's ``og.RRTConnect`` with the same state space, validity checker and exact
+  motion validator as :func:`primsel.motion.planning.plan` (set up again here because
+  ``plan`` builds them inline and its planner is fixed to PRM*), default range, stopped at
+  the first solution (``time_limit_s`` is only a cap); then the same simplification and
+  exact verification at e as ``plan``, with the same fallback to the raw path.
+
+Every OMPL object stays inside the function that made it; only numpy arrays and dicts leave.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from primsel.motion.adaptation import DEFAULT_PARAMS, AdaptParams, adapt_once
+from primsel.motion.arm import (
+    DEFAULT_ARM,
+    Arm,
+    config_collides,
+    motion_collides,
+    obstacle_tables,
+    path_is_free,
+)
+from primsel.motion.planning import DEFAULT_RESOLUTION, PlanResult, _path_array, path_length, plan
+from primsel.motion.problems import Problem
+from primsel.seeding import derive_seed
+
+#: Fallback / baseline planners by name.
+PLANNERS = ("prmstar", "rrtconnect")
+
+
+# --------------------------------------------------------------------------- RRTConnect
+
+
+def plan_rrtconnect(
+    problem: Problem,
+    arm: Arm = DEFAULT_ARM,
+    *,
+    seed: int = 0,
+    time_limit_s: float = 10.0,
+    resolution: float = DEFAULT_RESOLUTION,
+    simplify: bool = True,
+) -> PlanResult:
+    """Plan start -> goal with OMPL's RRTConnect, stopping at the first solution.
+
+    What a user who wants a feasible path fast would run.  ``time_limit_s`` caps the search
+    (RRTConnect returns as soon as its two trees connect).  Validity, motion checking,
+    simplification and verification are those of :func:`primsel.motion.planning.plan`;
+    ``PlanResult.vertices`` is the number of states on the unsimplified path (RRTConnect
+    does not expose its tree size through these bindings).
+    """
+    import ompl.base as ob
+    import ompl.geometric as og
+    import ompl.util as ou
+
+    if not time_limit_s > 0:
+        raise ValueError(f"time_limit_s must be positive, got {time_limit_s}")
+    if not resolution > 0:
+        raise ValueError(f"resolution must be positive, got {resolution}")
+    if not isinstance(problem, Problem):
+        raise TypeError(f"problem must be a Problem, got {type(problem).__name__}")
+
+    lengths = arm.lengths
+    cx, cy, r2, link_obs, link_cnt = obstacle_tables(lengths, problem.centres, problem.radii)
+    res = float(resolution)
+    start_q, goal_q = arm.start_q, arm.goal_q
+    if config_collides(*start_q, lengths, cx, cy, r2, link_obs, link_cnt) or config_collides(
+        *goal_q, lengths, cx, cy, r2, link_obs, link_cnt
+    ):
+        return PlanResult(None, math.nan, 0, 0.0, False, False, False, "invalid start or goal")
+
+    ou.setLogLevel(ou.LOG_NONE)
+    ou.RNG.setSeed(int(seed) % (2**31 - 1) + 1)  # as plan(): positive 32-bit, before planners
+
+    space = ob.RealVectorStateSpace(4)
+    bounds = ob.RealVectorBounds(4)
+    bounds.setLow(-arm.joint_limit)
+    bounds.setHigh(arm.joint_limit)
+    space.setBounds(bounds)
+    si = ob.SpaceInformation(space)
+
+    def state_valid(s) -> bool:
+        return not config_collides(s[0], s[1], s[2], s[3], lengths, cx, cy, r2, link_obs, link_cnt)
+
+    class ExactMotionValidator(ob.MotionValidator):
+        """Checks a whole edge at resolution e in one compiled call (as in planning.py)."""
+
+        def checkMotion(self, s1, s2):  # noqa: N802 (OMPL's name)
+            return not motion_collides(
+                *(s1[j] for j in range(4)),
+                *(s2[j] for j in range(4)),
+                res,
+                lengths,
+                cx,
+                cy,
+                r2,
+                link_obs,
+                link_cnt,
+            )
+
+    si.setStateValidityChecker(state_valid)
+    validator = ExactMotionValidator(si)
+    si.setMotionValidator(validator)
+    si.setup()
+
+    start = space.allocState()
+    goal = space.allocState()
+    for j in range(4):
+        start[j] = float(start_q[j])
+        goal[j] = float(goal_q[j])
+    pdef = ob.ProblemDefinition(si)
+    pdef.setStartAndGoalStates(start, goal)
+    planner = og.RRTConnect(si)
+    planner.setProblemDefinition(pdef)
+    planner.setup()
+
+    t0 = time.perf_counter()
+    planner.solve(float(time_limit_s))
+    seconds = time.perf_counter() - t0
+    solved = bool(pdef.hasExactSolution())
+    if not solved:
+        return PlanResult(None, math.nan, 0, seconds, False, False, False, "unsolved")
+
+    og_path = pdef.getSolutionPath()
+    raw = _path_array(og_path)
+    candidates = []
+    if simplify:
+        simplifier = og.PathSimplifier(si)
+        simplifier.reduceVertices(og_path)
+        simplifier.partialShortcutPath(og_path)
+        candidates.append((_path_array(og_path), False))
+    candidates.append((raw, simplify))
+    for path, repaired in candidates:
+        path[0] = start_q
+        path[-1] = goal_q
+        if path_is_free(path, res, lengths, problem.centres, problem.radii):
+            return PlanResult(
+                path, path_length(path), raw.shape[0], seconds, True, True, repaired, "solved"
+            )
+    return PlanResult(None, math.nan, 0, seconds, False, False, False, "failed verification")
+
+
+def plan_seed(seed: int, problem_id: int) -> int:
+    """The planner seed of a problem, shared by the fallback and the from-scratch baseline."""
+    return derive_seed(int(seed), "online-plan", int(problem_id)) % (2**31 - 1)
+
+
+def _run_planner(
+    name: str, problem: Problem, arm: Arm, seed: int, time_limit_s: float, resolution: float
+) -> PlanResult:
+    if name == "prmstar":
+        return plan(
+            problem,
+            arm,
+            seed=seed,
+            termination="time",
+            time_limit_s=time_limit_s,
+            resolution=resolution,
+        )
+    if name == "rrtconnect":
+        return plan_rrtconnect(
+            problem, arm, seed=seed, time_limit_s=time_limit_s, resolution=resolution
+        )
+    raise ValueError(f"planner must be one of {PLANNERS}, got {name!r}")
+
+
+def _warm_planner(name: str, arm: Arm, resolution: float) -> None:
+    """Import OMPL and run the planner once on an empty problem (untimed)."""
+    empty = Problem(np.zeros((0, 2)), np.zeros(0))
+    if name == "prmstar":
+        plan(empty, arm, termination="vertices", n_vertices=3, resolution=resolution)
+    else:
+        plan_rrtconnect(empty, arm, time_limit_s=0.05, resolution=resolution)
+
+
+# --------------------------------------------------------------------------- inputs
+
+
+def _check_problems(problems, problem_ids) -> tuple[list[Problem], np.ndarray]:
+    problems = list(problems)
+    if not problems:
+        raise ValueError("need at least one problem")
+    for i, p in enumerate(problems):
+        if not isinstance(p, Problem):
+            raise TypeError(f"problems[{i}] is a {type(p).__name__}, not a Problem")
+    if problem_ids is None:
+        ids = np.arange(len(problems), dtype=np.int64)
+    else:
+        ids = np.asarray(problem_ids)
+        if ids.shape != (len(problems),):
+            raise ValueError(f"problem_ids must have shape ({len(problems)},), got {ids.shape}")
+        if not np.issubdtype(ids.dtype, np.integer) or np.any(ids < 0):
+            raise ValueError("problem_ids must be non-negative integers")
+        ids = ids.astype(np.int64)
+    return problems, ids
+
+
+def _check_planner(name, allow_none: bool = False) -> str | None:
+    if name is None and allow_none:
+        return None
+    if name not in PLANNERS:
+        allowed = PLANNERS + ((None,) if allow_none else ())
+        raise ValueError(f"planner must be one of {allowed}, got {name!r}")
+    return name
+
+
+# --------------------------------------------------------------------------- selection
+
+
+def make_select_fn(
+    selector,
+    *,
+    X=None,
+    paths: Sequence[np.ndarray] | None = None,
+    problems: Sequence[Problem] | None = None,
+    arm: Arm = DEFAULT_ARM,
+    query_ids=None,
+) -> Callable[[int], int]:
+    """A ``select(i) -> primitive index`` callable for the i-th online problem.
+
+    * a :class:`~primsel.learners.base.PrimitiveSelector` (anything with ``select(X)``
+      taking features): needs ``X`` (n, d); ``select(i)`` runs ``selector.select(X[i:i+1])``,
+      one query as online (a global metric queries its k-d tree).
+    * a :class:`~primsel.baselines.CollisionCountSelector` (Lightning, full scan): needs
+      ``paths``, ``problems`` and ``arm``; the library is densified once here (a library
+      stores its paths that way) and Lightning's candidate draws are made here, as
+      ``select_problems`` does outside its timed region; ``select(i)`` then does the timed
+      part of ``select_problems`` for problem i (obstacle tables, invalid-state counts,
+      argmin), with the same result.
+    * a plain callable is returned unchanged.
+    """
+    from primsel.baselines import CollisionCountSelector, _count_invalid
+
+    if isinstance(selector, CollisionCountSelector):
+        if paths is None or problems is None:
+            raise ValueError("a collision-count selector needs paths and problems")
+        problems = list(problems)
+        ids = list(range(len(problems))) if query_ids is None else [int(q) for q in query_ids]
+        if len(ids) != len(problems):
+            raise ValueError(f"{len(ids)} query ids for {len(problems)} problems")
+        Q, offsets = selector._pack(paths, selector.resolution)
+        m = offsets.shape[0] - 1
+        cands = [selector.candidates(m, q) for q in ids]
+        lengths = np.ascontiguousarray(arm.lengths, dtype=np.float64)
+        warm = obstacle_tables(lengths, np.zeros((0, 2)), np.zeros(0))
+        _count_invalid(Q, offsets, np.zeros(1, dtype=np.int64), lengths, *warm, np.zeros(1, int))
+
+        def select_cc(i: int) -> int:
+            p = problems[i]
+            tables = obstacle_tables(lengths, p.centres, p.radii)
+            cand = cands[i]
+            counts = np.empty(cand.shape[0], dtype=np.int64)
+            _count_invalid(Q, offsets, cand, lengths, *tables, counts)
+            return int(cand[int(np.argmin(counts))])
+
+        return select_cc
+    if hasattr(selector, "select"):
+        if X is None:
+            raise ValueError("a feature-space selector needs the features X")
+        X = np.asarray(X, dtype=np.float64)
+        if X.ndim != 2:
+            raise ValueError(f"X must be (n, d), got shape {X.shape}")
+
+        def select_feat(i: int) -> int:
+            return int(selector.select(X[i : i + 1])[0])
+
+        return select_feat
+    if callable(selector):
+        return selector
+    raise TypeError(
+        "selector must be a PrimitiveSelector, a CollisionCountSelector or a callable "
+        f"select(i) -> index, got {type(selector).__name__}"
+    )
+
+
+# --------------------------------------------------------------------------- pipeline
+
+
+def run_online(
+    selector,
+    problems: Sequence[Problem],
+    problem_ids=None,
+    X=None,
+    paths: Sequence[np.ndarray | None] | None = None,
+    arm: Arm = DEFAULT_ARM,
+    *,
+    adapt_params: AdaptParams = DEFAULT_PARAMS,
+    plan_time_s: float = 1.0,
+    seed: int = 0,
+    fallback: str | None = "prmstar",
+    stream: str = "online",
+    trial: int = 0,
+    warmup: bool = True,
+    return_paths: bool = False,
+) -> dict:
+    """Run select -> adapt once -> (on failure) plan from scratch on every problem.
+
+    ``selector``: a selector object or a callable ``select(i)`` (see :func:`make_select_fn`;
+    an object is wrapped with ``X``, ``paths``, ``problems``, ``arm``, ``problem_ids``);
+    ``problems`` (n): the online problems, ``problem_ids`` (n,) their stable ids (key the
+    adaptation and planner random numbers; default 0..n-1); ``X`` (n, d) their features;
+    ``paths``: the library's waypoint paths (index = primitive id).  ``fallback``: planner
+    on failure (``"prmstar"`` for ``plan_time_s``, ``"rrtconnect"`` with ``plan_time_s`` as
+    cap, or None: failures stay failures).  ``warmup`` calls ``select(0)``, one adaptation
+    on an empty problem and the fallback planner once, untimed, before the loop.
+
+    Returns arrays of length n: ``selected``, ``select_s``, ``adapt_s``, ``adapt_success``,
+    ``adapt_rounds``, ``adapt_checks``, ``fallback_ran``, ``fallback_success``,
+    ``fallback_s`` (wall time of the planner call, 0 when it did not run),
+    ``fallback_solve_s`` (time inside OMPL's solve), ``total_s`` (sum of the stages),
+    ``success`` (a verified path came out), ``path_length`` (joint-space length of the
+    final path, NaN without one), ``problem_id``; with ``return_paths`` also ``paths``, a
+    list of the final (m, 4) paths (None without one), for checking them.
+    """
+    if not isinstance(adapt_params, AdaptParams):
+        raise TypeError("adapt_params must be an AdaptParams")
+    if not isinstance(arm, Arm):
+        raise TypeError(f"arm must be a primsel.motion.arm.Arm, got {type(arm).__name__}")
+    if not plan_time_s > 0:
+        raise ValueError(f"plan_time_s must be positive, got {plan_time_s}")
+    fallback = _check_planner(fallback, allow_none=True)
+    problems, ids = _check_problems(problems, problem_ids)
+    if paths is None or isinstance(paths, np.ndarray) or len(paths) == 0:
+        raise ValueError("paths must be a non-empty sequence of library waypoint paths")
+    paths = list(paths)
+    n = len(problems)
+    if X is not None and np.shape(X)[0] != n:
+        raise ValueError(f"X has {np.shape(X)[0]} rows for {n} problems")
+    select = make_select_fn(selector, X=X, paths=paths, problems=problems, arm=arm, query_ids=ids)
+    res = adapt_params.resolution
+
+    if warmup:
+        select(0)
+        some = next((p for p in paths if p is not None), None)
+        if some is None:
+            raise ValueError("every library path is None")
+        adapt_once(some, Problem(np.zeros((0, 2)), np.zeros(0)), params=adapt_params, arm=arm)
+        if fallback is not None:
+            _warm_planner(fallback, arm, res)
+
+    out = {
+        "problem_id": ids.copy(),
+        "selected": np.zeros(n, dtype=np.int64),
+        "select_s": np.zeros(n),
+        "adapt_s": np.zeros(n),
+        "adapt_success": np.zeros(n, dtype=bool),
+        "adapt_rounds": np.zeros(n, dtype=np.int64),
+        "adapt_checks": np.zeros(n, dtype=np.int64),
+        "fallback_ran": np.zeros(n, dtype=bool),
+        "fallback_success": np.zeros(n, dtype=bool),
+        "fallback_s": np.zeros(n),
+        "fallback_solve_s": np.zeros(n),
+        "total_s": np.zeros(n),
+        "success": np.zeros(n, dtype=bool),
+        "path_length": np.full(n, np.nan),
+    }
+    final: list[np.ndarray | None] = [None] * n
+    for i, problem in enumerate(problems):
+        t0 = time.perf_counter()
+        j = select(i)
+        t1 = time.perf_counter()
+        if isinstance(j, bool) or not isinstance(j, (int, np.integer)):
+            raise TypeError(f"select({i}) returned {j!r}, not a primitive index")
+        if not 0 <= j < len(paths) or paths[j] is None:
+            raise ValueError(f"select({i}) returned {j}, which is not a library path")
+        ok, adapted, rounds, checks = adapt_once(
+            paths[j],
+            problem,
+            seed=seed,
+            stream=stream,
+            problem_id=int(ids[i]),
+            primitive_id=int(j),
+            trial=trial,
+            params=adapt_params,
+            arm=arm,
+        )
+        t2 = time.perf_counter()
+        out["selected"][i] = j
+        out["select_s"][i] = t1 - t0
+        out["adapt_s"][i] = t2 - t1
+        out["adapt_success"][i] = ok
+        out["adapt_rounds"][i] = rounds
+        out["adapt_checks"][i] = checks
+        if ok:
+            out["success"][i] = True
+            out["path_length"][i] = path_length(adapted)
+            final[i] = adapted
+        elif fallback is not None:
+            r = _run_planner(fallback, problem, arm, plan_seed(seed, ids[i]), plan_time_s, res)
+            out["fallback_s"][i] = time.perf_counter() - t2
+            out["fallback_ran"][i] = True
+            out["fallback_solve_s"][i] = r.seconds
+            out["fallback_success"][i] = r.solved
+            if r.solved:
+                out["success"][i] = True
+                out["path_length"][i] = r.cost
+                final[i] = r.path
+        out["total_s"][i] = out["select_s"][i] + out["adapt_s"][i] + out["fallback_s"][i]
+    if return_paths:
+        out["paths"] = final
+    return out
+
+
+def run_planner_baseline(
+    problems: Sequence[Problem],
+    arm: Arm = DEFAULT_ARM,
+    planner: str = "prmstar",
+    time_limit_s: float = 1.0,
+    seed: int = 0,
+    *,
+    problem_ids=None,
+    resolution: float = DEFAULT_RESOLUTION,
+    warmup: bool = True,
+) -> dict[str, np.ndarray]:
+    """Plan every problem from scratch: PRM* for ``time_limit_s`` (the paper's baseline, 1 s)
+    or RRTConnect to the first solution (``time_limit_s`` a cap).
+
+    Seeds as the online fallback (:func:`plan_seed`).  Returns arrays of length n:
+    ``problem_id``, ``total_s`` (wall time of the whole call: set-up, solve, simplification,
+    verification), ``solve_s`` (inside OMPL's solve), ``success``, ``path_length`` (NaN when
+    unsolved), ``vertices``.
+    """
+    planner = _check_planner(planner)
+    if not isinstance(arm, Arm):
+        raise TypeError(f"arm must be a primsel.motion.arm.Arm, got {type(arm).__name__}")
+    if not time_limit_s > 0:
+        raise ValueError(f"time_limit_s must be positive, got {time_limit_s}")
+    problems, ids = _check_problems(problems, problem_ids)
+    n = len(problems)
+    if warmup:
+        _warm_planner(planner, arm, resolution)
+    out = {
+        "problem_id": ids.copy(),
+        "total_s": np.zeros(n),
+        "solve_s": np.zeros(n),
+        "success": np.zeros(n, dtype=bool),
+        "path_length": np.full(n, np.nan),
+        "vertices": np.zeros(n, dtype=np.int64),
+    }
+    for i, problem in enumerate(problems):
+        t0 = time.perf_counter()
+        r = _run_planner(planner, problem, arm, plan_seed(seed, ids[i]), time_limit_s, resolution)
+        out["total_s"][i] = time.perf_counter() - t0
+        out["solve_s"][i] = r.seconds
+        out["success"][i] = r.solved
+        out["path_length"][i] = r.cost
+        out["vertices"][i] = r.vertices
+    return out
+
+
+def summarize(
+    runs: dict[str, dict[str, np.ndarray]], reference: str = "prmstar", subset=None
+) -> list[dict]:
+    """One row per method: success rate, time per problem (mean, median, p10, p90), mean
+    speedup over ``reference`` (ratio of mean times), and the median / mean per-problem
+    path-length ratio against ``reference`` over problems both solved.
+
+    ``runs`` maps a method name to the dict of :func:`run_online` or
+    :func:`run_planner_baseline` on the same problems in the same order.  ``subset`` (bool
+    (n,)) restricts every statistic to those problems, e.g. the ones the reference solved:
+    on an unsolvable problem each method pays only its own give-up time (a planner's cap),
+    which can dominate a mean.
+    """
+    if reference not in runs:
+        raise ValueError(f"reference {reference!r} is not among the runs {sorted(runs)}")
+    ref = runs[reference]
+    n = ref["total_s"].shape[0]
+    keep = np.ones(n, dtype=bool) if subset is None else np.asarray(subset, dtype=bool)
+    if keep.shape != (n,) or not keep.any():
+        raise ValueError(f"subset must be a boolean mask of shape ({n},) selecting a problem")
+    rows = []
+    for name, r in runs.items():
+        if r["total_s"].shape[0] != n or not np.array_equal(r["problem_id"], ref["problem_id"]):
+            raise ValueError(f"run {name!r} is not on the same problems as {reference!r}")
+        t = r["total_s"][keep]
+        both = (r["success"] & ref["success"])[keep]
+        ratio = r["path_length"][keep][both] / ref["path_length"][keep][both]
+        rows.append(
+            {
+                "method": name,
+                "n_problems": int(keep.sum()),
+                "success_rate": float(r["success"][keep].mean()),
+                "fallback_rate": float(r["fallback_ran"][keep].mean())
+                if "fallback_ran" in r
+                else 0.0,
+                "mean_s": float(t.mean()),
+                "median_s": float(np.median(t)),
+                "p10_s": float(np.quantile(t, 0.1)),
+                "p90_s": float(np.quantile(t, 0.9)),
+                "speedup_vs_" + reference: float(ref["total_s"][keep].mean() / t.mean()),
+                "path_ratio_median": float(np.median(ratio)) if ratio.size else math.nan,
+                "path_ratio_mean": float(np.mean(ratio)) if ratio.size else math.nan,
+            }
+        )
+    return rows
+
+
+__all__ = [
+    "PLANNERS",
+    "make_select_fn",
+    "plan_rrtconnect",
+    "plan_seed",
+    "run_online",
+    "run_planner_baseline",
+    "summarize",
+]
