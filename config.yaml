@@ -160,3 +160,10 @@ motion:
     nominal_plan_s: 1.0     # the paper's planning cutoff
   figure2:
     problem: 0              # library primitive drawn in Figure 2
+  # Baselines beside Table III (not from the paper): scikit-learn NCA, Lightning-style
+  # retrieval (candidates, fewest invalid states) and the full collision scan.
+  baselines:
+    nca_global: {max_iter: 50, random_state: 0}
+    lightning: {n_candidates: 10, random_state: 0}
+    fullscan: {}
+  timing_repeats: 3         # repeats of the selection-time measurement

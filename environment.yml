@@ -17,6 +17,7 @@ dependencies:
       - threadpoolctl==3.8.0
       - pyyaml==6.0.4
       - snakemake==9.27.1
+      - snakemake-executor-plugin-cluster-generic==1.0.9
       - pytest==9.2.0
       - pytest-xdist==3.9.0
       - pytest-benchmark==5.3.1

@@ -11,6 +11,7 @@ import pytest
 import yaml
 from workflow_utils import (
     REPO,
+    compare_outputs,
     make_workdir,
     package_copy,
     planned_jobs,
@@ -134,6 +135,7 @@ def test_changing_one_learner_parameter_reruns_only_its_jobs(built):
         "synthetic_bar_chart",
         "sweep_cell",  # the tiny eps sweep evaluates kissme_local too
         "sweep_table",
+        "motion_baselines",  # measures every learner's selection time
         "all",
     }
 
@@ -217,6 +219,7 @@ def test_motion_outputs_have_the_documented_layout(built):
         "figures/speedup.png",
         "figures/adaptation_histogram.png",
         "motion/adaptation_report.md",
+        "tables/table3_baselines.md",
     ):
         assert (res / path).stat().st_size > 0, path
     k, n_train, n_test = m["pools"]["library"], m["pools"]["train"], m["pools"]["test"]
@@ -309,41 +312,33 @@ def test_editing_a_learner_module_reruns_exactly_its_jobs(built):
     assert planned_jobs(built) == []
 
 
-# Files whose content is a measurement of time (or shows one); all others must be identical.
-TIMING_FILES = (
-    "_timing.json",
-    "_fit_seconds.csv",
-    "speedup_measured.csv",
-    "speedup.md",
-    "speedup.png",
-    "speedup.pdf",
-)
-
-
 def test_two_clean_runs_give_identical_outputs(built, tmp_path):
     """A second clean run, on 1 core instead of 2: identical tables, data and models."""
     work = make_workdir(tmp_path, copy.deepcopy(TINY))
     run_snakemake(work, "--cores", "1")
-    files = sorted(
-        p.relative_to(built)
-        for p in (built / "results").rglob("*")
-        if p.is_file() and not {"logs", "benchmarks"} & set(p.parts)
+    assert compare_outputs(built, work) > 100
+
+
+def test_baseline_rows_recomputed_from_saved_arrays(built):
+    """The full-scan row of the baselines table, recomputed from data.npz alone."""
+    from primsel.baselines import make_baseline
+    from primsel.evaluation import adaptation_loss
+    from primsel.motion.problems import unpack_paths, unpack_problems
+    from primsel.motion.study import make_arm
+
+    table = pd.read_csv(built / "results" / "tables" / "table3_baselines.csv").set_index("method")
+    assert {"nca_global", "lightning", "fullscan", *TINY["learners"]} <= set(table.index)
+    assert not table.loc["fullscan", "from_paper"] and table.loc["euclidean", "from_paper"]
+    with np.load(built / "results" / "motion" / "seed0" / "data.npz") as z:
+        d = {k: z[k] for k in z.files}
+    paths = unpack_paths(d["primitive_path_points"], d["primitive_path_offsets"])
+    problems = unpack_problems(d["test_centres"], d["test_radii"], d["test_counts"])
+    idx, invalid, _ = make_baseline("fullscan").select_problems(
+        paths, problems, make_arm(TINY["motion"]["arm"])
     )
-    assert len(files) > 100
-    compared = 0
-    for rel in files:
-        if rel.name.endswith(TIMING_FILES):
-            continue
-        a, b = (built / rel).read_bytes(), (work / rel).read_bytes()
-        if rel.name == "eval.json":  # identical but for the fit's wall time
-            ja, jb = json.loads(a), json.loads(b)
-            for j in (ja, jb):
-                j.pop("fit_seconds")
-                j["fit_report"] = {
-                    k: v for k, v in j["fit_report"].items() if not k.endswith("_seconds")
-                }
-            assert ja == jb, rel
-        else:
-            assert a == b, rel
-        compared += 1
-    assert compared > 100
+    assert table.loc["fullscan", "test_loss"] == pytest.approx(
+        adaptation_loss(d["test_cost"], np.asarray(idx))["loss"], abs=1e-12
+    )
+    # a problem where some library path is already free gets a free path from the full scan
+    free_somewhere = (d["test_cost"] == 0).any(axis=1) & ~d["test_colliding"].all(axis=1)
+    assert np.all(invalid[free_somewhere] == 0)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import json
 import os
 import re
@@ -82,3 +83,92 @@ def planned_jobs(workdir: Path, *args: str) -> list[tuple[str, str]]:
     if rule is not None:
         jobs.append((rule, ""))
     return sorted(jobs)
+
+
+# Files whose content is a measurement of time (or shows one); all others must be identical.
+TIMING_FILES = (
+    "_timing.json",
+    "_fit_seconds.csv",
+    "speedup_measured.csv",
+    "speedup.md",
+    "speedup.png",
+    "speedup.pdf",
+    "table3_baselines.md",  # shows measured selection times
+)
+
+
+def result_files(workdir: Path) -> list[Path]:
+    """Files under ``workdir/results`` (relative to ``workdir``), without logs and benchmarks.
+
+    Hidden files are left out: they are atomic-write temporaries (``.<name>.*``, see
+    ``primsel.io``), which only a killed job leaves behind.
+    """
+    return sorted(
+        p.relative_to(workdir)
+        for p in (workdir / "results").rglob("*")
+        if p.is_file()
+        and not {"logs", "benchmarks"} & set(p.relative_to(workdir).parts)
+        and not p.name.startswith(".")
+    )
+
+
+def _without_timings(text: bytes) -> dict:
+    """An eval.json without the fit's wall time (``fit_seconds``, ``fit_report.*_seconds``)."""
+    j = json.loads(text)
+    j.pop("fit_seconds", None)
+    if isinstance(j.get("fit_report"), dict):
+        j["fit_report"] = {k: v for k, v in j["fit_report"].items() if not k.endswith("_seconds")}
+    return j
+
+
+def compare_outputs(a: Path, b: Path, only: list | None = None) -> int:
+    """Assert two work folders hold the same results; return how many files were compared.
+
+    Both must have the same result files (``result_files``); every one that is not a timing
+    (``TIMING_FILES``) must be byte-identical, and ``eval.json`` identical but for its
+    timings. With ``only`` (paths relative to the folders), just those files are compared.
+    """
+    if only is None:
+        files_a, files_b = result_files(a), result_files(b)
+        only_a, only_b = sorted(set(files_a) - set(files_b)), sorted(set(files_b) - set(files_a))
+        assert not only_a and not only_b, f"only in {a}: {only_a}; only in {b}: {only_b}"
+    else:
+        files_a = [Path(f) for f in only]
+    compared = 0
+    for rel in files_a:
+        if rel.name.endswith(TIMING_FILES):
+            continue
+        da, db = (a / rel).read_bytes(), (b / rel).read_bytes()
+        if rel.name == "eval.json":
+            assert _without_timings(da) == _without_timings(db), rel
+        else:
+            assert da == db, rel
+        compared += 1
+    return compared
+
+
+def small_config(tiny: dict) -> dict:
+    """A smaller study than ``tiny`` that still runs every rule (for the slow executor tests).
+
+    Two learners, two synthetic datasets, one adaptation-cost shard per split; the sweeps are
+    kept on the remaining datasets and learners.
+    """
+    cfg = copy.deepcopy(tiny)
+    learners = [lr for lr in ("euclidean", "kissme_local") if lr in cfg["learners"]]
+    cfg["learners"] = learners
+    cfg["learner_params"] = {k: v for k, v in cfg["learner_params"].items() if k in learners}
+    syn = cfg["synthetic"]
+    keep = [d for d in ("basic", "noisy") if d in syn["datasets"]]
+    syn["datasets"] = {d: syn["datasets"][d] for d in keep}
+    syn["tables"] = {
+        name: [d for d in names if d in keep] or keep[-1:] for name, names in syn["tables"].items()
+    }
+    sweeps = {}
+    for name, sweep in (cfg.get("sweeps") or {}).items():
+        if sweep["dataset"] in keep:
+            sweep["learners"] = [lr for lr in sweep["learners"] if lr in learners] or learners
+            sweeps[name] = sweep
+    if "sweeps" in cfg:
+        cfg["sweeps"] = sweeps
+    cfg["motion"]["adapt"]["shards"] = 1
+    return cfg

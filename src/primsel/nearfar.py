@@ -58,7 +58,9 @@ class NearFarSplit:
         }
 
     def save(self, path) -> None:
-        np.savez_compressed(path, near=self.near, far=self.far, eps=np.float64(self.eps))
+        from primsel.io import save_npz
+
+        save_npz(path, near=self.near, far=self.far, eps=np.float64(self.eps))
 
     @classmethod
     def load(cls, path) -> NearFarSplit:

@@ -12,15 +12,22 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from matplotlib.colors import ListedColormap  # noqa: E402
 
+from primsel.io import atomic_path  # noqa: E402
 from primsel.tables import DATASET_LABELS, LEARNER_LABELS  # noqa: E402
 
 
 def save_figure(fig, png_path, pdf_path=None) -> None:
-    """Write PNG (and PDF) without creation dates so reruns give identical files."""
+    """Write PNG (and PDF) atomically, without creation dates so reruns give identical files."""
     Path(png_path).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(png_path, dpi=150, metadata={"Software": None})
+    with atomic_path(png_path) as tmp:
+        fig.savefig(tmp, dpi=150, format="png", metadata={"Software": None})
     if pdf_path is not None:
-        fig.savefig(pdf_path, metadata={"CreationDate": None, "ModDate": None, "Producer": None})
+        with atomic_path(pdf_path) as tmp:
+            fig.savefig(
+                tmp,
+                format="pdf",
+                metadata={"CreationDate": None, "ModDate": None, "Producer": None},
+            )
     plt.close(fig)
 
 

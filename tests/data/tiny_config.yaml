@@ -52,3 +52,8 @@ motion:
   report: {n_pairs: 12, budgets: [5, 10], caps: [2.0, 4.0]}
   speedup: {nominal_adapt_s: 0.1, nominal_plan_s: 1.0}
   figure2: {problem: 0}
+  baselines:
+    nca_global: {max_iter: 10, random_state: 0}
+    lightning: {n_candidates: 3, random_state: 0}
+    fullscan: {}
+  timing_repeats: 1

@@ -105,3 +105,40 @@ rule speedup:
         nominal_plan_s=MOTION["speedup"]["nominal_plan_s"],
     script:
         "../scripts/speedup.py"
+
+
+rule motion_baselines:
+    input:
+        data=f"results/motion/seed{MOTION_SEEDS[0]}/data.npz",
+        split=f"results/motion/seed{MOTION_SEEDS[0]}/split.npz",
+        evals=expand(
+            "results/motion/seed{seed}/{learner}/eval.json",
+            seed=MOTION_SEEDS[0],
+            learner=LEARNERS,
+        ),
+        models=expand(
+            "results/motion/seed{seed}/{learner}/model.npz",
+            seed=MOTION_SEEDS[0],
+            learner=LEARNERS,
+        ),
+        code=learner_code(
+            *LEARNERS, extra=("baselines", "retrieval", "tables", *MOTION_CODE)
+        ),
+    output:
+        csv="results/tables/table3_baselines.csv",
+        md="results/tables/table3_baselines.md",
+        timing="results/tables/table3_baselines_timing.json",
+    log:
+        "results/logs/tables/table3_baselines.log",
+    benchmark:
+        "results/benchmarks/tables/table3_baselines.tsv"
+    conda:
+        ENV_FILE
+    threads: 1
+    params:
+        learners=LEARNERS,
+        baselines=MOTION["baselines"],
+        repeats=MOTION["timing_repeats"],
+        arm=MOTION["arm"],
+    script:
+        "../scripts/motion_baselines.py"

@@ -101,7 +101,7 @@ properties:
   motion:
     type: object
     additionalProperties: false
-    required: [seeds, arm, problems, pools, planning, adapt, edges_per_problem, report, speedup, figure2]
+    required: [seeds, arm, problems, pools, planning, adapt, edges_per_problem, report, speedup, figure2, baselines, timing_repeats]
     properties:
       seeds:
         type: array
@@ -180,6 +180,15 @@ properties:
         properties:
           nominal_adapt_s: {type: number, exclusiveMinimum: 0}
           nominal_plan_s: {type: number, exclusiveMinimum: 0}
+      baselines:
+        type: object
+        additionalProperties: false
+        required: [nca_global, lightning, fullscan]
+        properties:
+          nca_global: {type: object}
+          lightning: {type: object}
+          fullscan: {type: object}
+      timing_repeats: {$ref: "#/$defs/positive_int"}
       figure2:
         type: object
         additionalProperties: false
