@@ -167,3 +167,4 @@ motion:
     lightning: {n_candidates: 10, random_state: 0}
     fullscan: {}
   timing_repeats: 3         # repeats of the selection-time measurement
+  topk_max: 5               # top-k retrieval: try up to this many primitives in order

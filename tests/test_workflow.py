@@ -136,6 +136,7 @@ def test_changing_one_learner_parameter_reruns_only_its_jobs(built):
         "sweep_cell",  # the tiny eps sweep evaluates kissme_local too
         "sweep_table",
         "motion_baselines",  # measures every learner's selection time
+        "motion_topk",
         "all",
     }
 
@@ -168,6 +169,13 @@ def test_changing_eps_reruns_the_split_and_what_depends_on_it(built):
         (lambda c: c.update(learners=["random", "lmnn"]), "learners"),
         (lambda c: c["synthetic"]["tables"].update(table1_synthetic=["basic", "nosiy"]), "nosiy"),
         (lambda c: c["learner_params"]["lmnn_global"].update(mu_typo=1), "mu_typo"),
+        (lambda c: c["synthetic"]["datasets"]["basic"].update(n_test=0), "n_test"),
+        (lambda c: c["motion"]["pools"].update(library=50), "library_candidates"),
+        (lambda c: c["motion"]["planning"].update(time_limit_s=0), "time_limit_s"),
+        (lambda c: c["motion"].update(edges_per_problem=9), "edges_per_problem"),
+        (lambda c: c["motion"]["adapt"].update(n_trials=0), "n_trials"),
+        (lambda c: c["sweeps"]["eps"].update(param="epsilon"), "param"),
+        (lambda c: c["sweeps"]["eps"].update(values="0.1,0.2"), "values"),
     ],
 )
 def test_invalid_config_fails_before_any_job_with_the_key(tmp_path, mutate, key):
@@ -220,6 +228,8 @@ def test_motion_outputs_have_the_documented_layout(built):
         "figures/adaptation_histogram.png",
         "motion/adaptation_report.md",
         "tables/table3_baselines.md",
+        "tables/topk.md",
+        "figures/topk.png",
     ):
         assert (res / path).stat().st_size > 0, path
     k, n_train, n_test = m["pools"]["library"], m["pools"]["train"], m["pools"]["test"]
@@ -342,3 +352,20 @@ def test_baseline_rows_recomputed_from_saved_arrays(built):
     # a problem where some library path is already free gets a free path from the full scan
     free_somewhere = (d["test_cost"] == 0).any(axis=1) & ~d["test_colliding"].all(axis=1)
     assert np.all(invalid[free_somewhere] == 0)
+
+
+def test_topk_failure_falls_with_k_and_matches_the_costs(built):
+    """P(all k fail) from the saved costs and models, recomputed here for one learner."""
+    from primsel.learners import load_learner
+
+    topk = pd.read_csv(built / "results" / "tables" / "topk.csv")
+    for _, g in topk.groupby("learner"):
+        assert np.all(np.diff(g.sort_values("k")["failure_rate"].to_numpy()) <= 1e-12)
+    d = built / "results" / "motion" / "seed0"
+    with np.load(d / "data.npz") as z:
+        cost, X = z["test_cost"], z["test_X"]
+    ranking = load_learner(d / "euclidean" / "model.npz").select_topk(X, 2)
+    rows = np.arange(len(cost))
+    expect = np.mean(cost[rows, ranking[:, 0]] * cost[rows, ranking[:, 1]])
+    got = topk[(topk["learner"] == "euclidean") & (topk["k"] == 2)]["failure_rate"].item()
+    assert got == pytest.approx(expect, abs=1e-12)

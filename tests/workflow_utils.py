@@ -94,6 +94,10 @@ TIMING_FILES = (
     "speedup.png",
     "speedup.pdf",
     "table3_baselines.md",  # shows measured selection times
+    "topk_timing.csv",
+    "topk.md",  # shows expected online times
+    "topk.png",
+    "topk.pdf",
 )
 
 

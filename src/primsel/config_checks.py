@@ -86,6 +86,11 @@ def check_motion(m: dict) -> None:
             f"motion.edges_per_problem ({m['edges_per_problem']}) must be <= "
             f"motion.pools.library ({pools['library']})"
         )
+    if m["topk_max"] > pools["library"]:
+        raise ConfigError(
+            f"motion.topk_max ({m['topk_max']}) must be <= motion.pools.library "
+            f"({pools['library']})"
+        )
     if probs["min_obstacles"] > probs["max_obstacles"]:
         raise ConfigError("motion.problems.min_obstacles must be <= motion.problems.max_obstacles")
     if probs["min_radius"] > probs["max_radius"]:

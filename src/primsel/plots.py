@@ -117,3 +117,26 @@ def plot_sweep(table: pd.DataFrame, param: str, title: str, png, pdf=None) -> No
     ax.legend(fontsize=7)
     fig.tight_layout()
     save_figure(fig, png, pdf)
+
+
+def plot_topk(df: pd.DataFrame, png, pdf=None) -> None:
+    """Failure rate and expected online time against k, one line per learner."""
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.8))
+    for i, learner in enumerate(dict.fromkeys(df["learner"])):
+        sub = df[df["learner"] == learner]
+        kw = {
+            "marker": "o",
+            "color": plt.get_cmap("tab10")(i % 10),
+            "label": LEARNER_LABELS.get(learner, learner),
+        }
+        a.plot(sub["k"], sub["failure_rate"], **kw)
+        b.plot(sub["k"], sub["expected_s"], **kw)
+    a.set_xlabel("k (primitives tried)")
+    a.set_ylabel("P(all k fail)")
+    b.set_xlabel("k (primitives tried)")
+    b.set_ylabel("expected online time (s)")
+    for ax in (a, b):
+        ax.grid(alpha=0.3)
+    b.legend(fontsize=7)
+    fig.tight_layout()
+    save_figure(fig, png, pdf)

@@ -57,3 +57,4 @@ motion:
     lightning: {n_candidates: 3, random_state: 0}
     fullscan: {}
   timing_repeats: 1
+  topk_max: 3

@@ -119,6 +119,7 @@ def motion_targets():
         "results/tables/table3_motion_vs_paper.md",
         "results/tables/speedup.csv",
         "results/tables/table3_baselines.md",
+        "results/tables/topk.md",
         "results/tables/speedup.md",
         "results/figures/speedup.png",
         "results/figures/figure2.png",

@@ -142,3 +142,38 @@ rule motion_baselines:
         arm=MOTION["arm"],
     script:
         "../scripts/motion_baselines.py"
+
+
+rule motion_topk:
+    input:
+        data=f"results/motion/seed{MOTION_SEEDS[0]}/data.npz",
+        timing=f"results/motion/seed{MOTION_SEEDS[0]}/costs_timing.json",
+        planning=f"results/motion/seed{MOTION_SEEDS[0]}/planning_timing.json",
+        models=expand(
+            "results/motion/seed{seed}/{learner}/model.npz",
+            seed=MOTION_SEEDS[0],
+            learner=LEARNERS,
+        ),
+        code=learner_code(*LEARNERS, extra=("retrieval", "plots", "tables")),
+    output:
+        csv="results/tables/topk.csv",
+        timing="results/tables/topk_timing.csv",
+        md="results/tables/topk.md",
+        png=report(
+            "results/figures/topk.png",
+            caption="../report/topk.rst",
+            category="Motion study",
+        ),
+        pdf="results/figures/topk.pdf",
+    log:
+        "results/logs/tables/topk.log",
+    benchmark:
+        "results/benchmarks/tables/topk.tsv"
+    conda:
+        ENV_FILE
+    threads: 1
+    params:
+        learners=LEARNERS,
+        k_max=MOTION["topk_max"],
+    script:
+        "../scripts/motion_topk.py"

@@ -101,7 +101,7 @@ properties:
   motion:
     type: object
     additionalProperties: false
-    required: [seeds, arm, problems, pools, planning, adapt, edges_per_problem, report, speedup, figure2, baselines, timing_repeats]
+    required: [seeds, arm, problems, pools, planning, adapt, edges_per_problem, report, speedup, figure2, baselines, timing_repeats, topk_max]
     properties:
       seeds:
         type: array
@@ -189,6 +189,7 @@ properties:
           lightning: {type: object}
           fullscan: {type: object}
       timing_repeats: {$ref: "#/$defs/positive_int"}
+      topk_max: {$ref: "#/$defs/positive_int"}
       figure2:
         type: object
         additionalProperties: false
