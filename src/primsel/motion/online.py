@@ -46,12 +46,9 @@ from primsel.motion.adaptation import DEFAULT_PARAMS, AdaptParams, adapt_once
 from primsel.motion.arm import (
     DEFAULT_ARM,
     Arm,
-    config_collides,
-    motion_collides,
     obstacle_tables,
-    path_is_free,
 )
-from primsel.motion.planning import DEFAULT_RESOLUTION, PlanResult, _path_array, path_length, plan
+from primsel.motion.planning import DEFAULT_RESOLUTION, PlanResult, path_length, plan
 from primsel.motion.problems import Problem
 from primsel.seeding import derive_seed
 
@@ -79,95 +76,18 @@ def plan_rrtconnect(
     ``PlanResult.vertices`` is the number of states on the unsimplified path (RRTConnect
     does not expose its tree size through these bindings).
     """
-    import ompl.base as ob
-    import ompl.geometric as og
-    import ompl.util as ou
-
-    if not time_limit_s > 0:
-        raise ValueError(f"time_limit_s must be positive, got {time_limit_s}")
-    if not resolution > 0:
-        raise ValueError(f"resolution must be positive, got {resolution}")
     if not isinstance(problem, Problem):
         raise TypeError(f"problem must be a Problem, got {type(problem).__name__}")
-
-    lengths = arm.lengths
-    cx, cy, r2, link_obs, link_cnt = obstacle_tables(lengths, problem.centres, problem.radii)
-    res = float(resolution)
-    start_q, goal_q = arm.start_q, arm.goal_q
-    if config_collides(*start_q, lengths, cx, cy, r2, link_obs, link_cnt) or config_collides(
-        *goal_q, lengths, cx, cy, r2, link_obs, link_cnt
-    ):
-        return PlanResult(None, math.nan, 0, 0.0, False, False, False, "invalid start or goal")
-
-    ou.setLogLevel(ou.LOG_NONE)
-    ou.RNG.setSeed(int(seed) % (2**31 - 1) + 1)  # as plan(): positive 32-bit, before planners
-
-    space = ob.RealVectorStateSpace(4)
-    bounds = ob.RealVectorBounds(4)
-    bounds.setLow(-arm.joint_limit)
-    bounds.setHigh(arm.joint_limit)
-    space.setBounds(bounds)
-    si = ob.SpaceInformation(space)
-
-    def state_valid(s) -> bool:
-        return not config_collides(s[0], s[1], s[2], s[3], lengths, cx, cy, r2, link_obs, link_cnt)
-
-    class ExactMotionValidator(ob.MotionValidator):
-        """Checks a whole edge at resolution e in one compiled call (as in planning.py)."""
-
-        def checkMotion(self, s1, s2):  # noqa: N802 (OMPL's name)
-            return not motion_collides(
-                *(s1[j] for j in range(4)),
-                *(s2[j] for j in range(4)),
-                res,
-                lengths,
-                cx,
-                cy,
-                r2,
-                link_obs,
-                link_cnt,
-            )
-
-    si.setStateValidityChecker(state_valid)
-    validator = ExactMotionValidator(si)
-    si.setMotionValidator(validator)
-    si.setup()
-
-    start = space.allocState()
-    goal = space.allocState()
-    for j in range(4):
-        start[j] = float(start_q[j])
-        goal[j] = float(goal_q[j])
-    pdef = ob.ProblemDefinition(si)
-    pdef.setStartAndGoalStates(start, goal)
-    planner = og.RRTConnect(si)
-    planner.setProblemDefinition(pdef)
-    planner.setup()
-
-    t0 = time.perf_counter()
-    planner.solve(float(time_limit_s))
-    seconds = time.perf_counter() - t0
-    solved = bool(pdef.hasExactSolution())
-    if not solved:
-        return PlanResult(None, math.nan, 0, seconds, False, False, False, "unsolved")
-
-    og_path = pdef.getSolutionPath()
-    raw = _path_array(og_path)
-    candidates = []
-    if simplify:
-        simplifier = og.PathSimplifier(si)
-        simplifier.reduceVertices(og_path)
-        simplifier.partialShortcutPath(og_path)
-        candidates.append((_path_array(og_path), False))
-    candidates.append((raw, simplify))
-    for path, repaired in candidates:
-        path[0] = start_q
-        path[-1] = goal_q
-        if path_is_free(path, res, lengths, problem.centres, problem.radii):
-            return PlanResult(
-                path, path_length(path), raw.shape[0], seconds, True, True, repaired, "solved"
-            )
-    return PlanResult(None, math.nan, 0, seconds, False, False, False, "failed verification")
+    return plan(
+        problem,
+        arm,
+        seed=seed,
+        termination="time",
+        time_limit_s=time_limit_s,
+        resolution=resolution,
+        simplify=simplify,
+        planner="rrtconnect",
+    )
 
 
 def plan_seed(seed: int, problem_id: int) -> int:

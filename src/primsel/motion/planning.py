@@ -46,6 +46,9 @@ from primsel.motion.problems import Problem
 #: 0.05 rad x 1.0 m reach = 5 cm per step, a fifth of the smallest obstacle diameter.
 DEFAULT_RESOLUTION = 0.05
 
+#: planners :func:`plan` can run
+PLANNERS = ("prmstar", "rrtconnect")
+
 
 @dataclass(frozen=True)
 class PlanResult:
@@ -91,8 +94,13 @@ def plan(
     n_vertices: int = 2000,
     resolution: float = DEFAULT_RESOLUTION,
     simplify: bool = True,
+    planner: str = "prmstar",
 ) -> PlanResult:
-    """Plan start -> goal for ``problem`` with PRM* and return numpy-only results.
+    """Plan start -> goal for ``problem`` with PRM* (or RRTConnect) and return numpy-only results.
+
+    ``planner="rrtconnect"`` runs OMPL's RRTConnect to its first solution (capped by
+    ``time_limit_s``) with the same validity and motion checking, simplification and
+    verification; its ``vertices`` is the number of states on the unsimplified path.
 
     termination='time' runs ``solve(time_limit_s)`` (the paper's 1 s cutoff; PRM* keeps
     improving until the limit). termination='vertices' grows the roadmap to exactly
@@ -104,6 +112,10 @@ def plan(
     import ompl.geometric as og
     import ompl.util as ou
 
+    if planner not in PLANNERS:
+        raise ValueError(f"planner must be one of {PLANNERS}, got {planner!r}")
+    if planner == "rrtconnect" and termination != "time":
+        raise ValueError("rrtconnect stops at its first solution: use termination='time'")
     if termination not in ("time", "vertices"):
         raise ValueError(f"termination must be 'time' or 'vertices', got {termination!r}")
     if termination == "time" and not time_limit_s > 0:
@@ -169,8 +181,12 @@ def plan(
         goal[j] = float(goal_q[j])
     pdef = ob.ProblemDefinition(si)
     pdef.setStartAndGoalStates(start, goal)
-    pdef.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
-    planner = og.PRMstar(si)
+    is_prm = planner == "prmstar"
+    if is_prm:
+        pdef.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
+        planner = og.PRMstar(si)
+    else:  # RRTConnect returns as soon as its two trees connect
+        planner = og.RRTConnect(si)
     planner.setProblemDefinition(pdef)
     planner.setup()
 
@@ -187,13 +203,15 @@ def plan(
         planner.solve(ob.plannerAlwaysTerminatingCondition())  # extracts the best path
         solved = bool(pdef.hasSolution()) and pdef.getSolutionDifference() == 0.0
     seconds = time.perf_counter() - t0
-    vertices = int(planner.milestoneCount())
+    vertices = int(planner.milestoneCount()) if is_prm else 0
 
     if not solved:
         return PlanResult(None, math.nan, vertices, seconds, False, False, False, "unsolved")
 
     og_path = pdef.getSolutionPath()
     raw = _path_array(og_path)
+    if not is_prm:
+        vertices = raw.shape[0]
     candidates = []
     if simplify:
         simplifier = og.PathSimplifier(si)
