@@ -15,6 +15,8 @@ include: "workflow/rules/learn.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/sweeps.smk"
+include: "workflow/rules/scaling.smk"
+include: "workflow/rules/online.smk"
 
 
 rule all:
@@ -23,3 +25,5 @@ rule all:
         synthetic_targets(),
         motion_targets(),
         sweep_targets(),
+        scaling_targets(),
+        online_targets(),

@@ -115,6 +115,20 @@ sweeps:
     values: [0.1, 0.5, 0.9]
     learners: [euclidean, lmnn_global, lmnn_local]
 
+# Sweeps of the motion study's adaptation settings: each value recomputes the adaptation
+# costs of the first n_train / n_test problems against the study's library (the study's own
+# value reproduces its costs there), then fits the sweep's learners; one folder per value,
+# results/sweeps/{sweep}/{param}~{value}/. Parameters: max_rounds (the budget), sigma_deg,
+# taper, merge_gap, length_cap, n_trials, edges_per_problem. (The library size is swept by
+# motion.scaling.)
+motion_sweeps:
+  adapt_budget:
+    param: max_rounds
+    values: [10, 25, 100]
+    n_train: 100
+    n_test: 50
+    learners: [euclidean, kissme_local, lmnn_local]
+
 # Motion study (paper V.B, Table III, Figure 2, the speedup).
 motion:
   seeds: [0]                # replicates (each plans its own library)
@@ -131,7 +145,8 @@ motion:
     grid: 10                # feature grid: grid x grid vertices (d = 100)
   pools:
     library: 100            # primitives in the library (first solved candidates, in id order)
-    library_candidates: 130 # candidate problems planned for the library (>= library)
+    library_candidates: 240 # candidates planned: the pool holds the first solved ones, enough
+                            # for the largest library of motion.scaling (>= its sizes)
     train: 500
     test: 500
   planning:
@@ -168,3 +183,18 @@ motion:
     fullscan: {}
   timing_repeats: 3         # repeats of the selection-time measurement
   topk_max: 5               # top-k retrieval: try up to this many primitives in order
+  # Library-size scaling (not from the paper): a size-s library is the first s primitives of
+  # one planned pool, so no problem is planned twice; each size gets its own training edges
+  # (edges_per_problem of its s primitives) and the test costs of its s columns.
+  # One folder per size: results/sweeps/library_size/size~{s}/.
+  scaling:
+    sizes: [25, 50, 100, 200]
+  # The measured online pipeline (not from the paper): on the first n_problems test problems,
+  # select -> adapt once (the study's round budget) -> on failure PRM* for plan_time_s; beside
+  # it PRM* from scratch (plan_time_s) and RRTConnect to its first solution (rrtconnect_cap_s
+  # caps it).  Selectors: the learners above plus these collision-count baselines.
+  online:
+    n_problems: 100
+    plan_time_s: 1.0
+    rrtconnect_cap_s: 10.0
+    baselines: [lightning, fullscan]

@@ -205,3 +205,21 @@ def test_selection_flops_model():
         selection_flops("tree", 3, 3)
     with pytest.raises(ValueError, match="rank"):
         selection_flops("global", 3, 3, rank=4)
+
+
+def test_linear_time_model_and_crossovers():
+    from primsel.retrieval import crossover_size, linear_time_model, size_reaching
+
+    sizes = np.array([25, 50, 100, 200])
+    local = linear_time_model(sizes, 20e-6 + 8e-6 * sizes)
+    assert local["intercept_s"] == pytest.approx(20e-6)
+    assert local["per_primitive_s"] == pytest.approx(8e-6)
+    flat = {"intercept_s": 100e-6, "per_primitive_s": 0.0}
+    # 20 + 8 k > 100  <=>  k > 10
+    assert crossover_size(local, flat) == pytest.approx(10.0)
+    assert crossover_size(flat, local) == np.inf
+    assert crossover_size({"intercept_s": 1.0, "per_primitive_s": 0.0}, flat) == 0.0
+    assert size_reaching(local, 0.1) == pytest.approx((0.1 - 20e-6) / 8e-6)
+    assert size_reaching(flat, 1.0) == np.inf
+    with pytest.raises(ValueError, match="distinct"):
+        linear_time_model([5, 5], [1.0, 2.0])

@@ -137,8 +137,19 @@ def test_changing_one_learner_parameter_reruns_only_its_jobs(built):
         "sweep_table",
         "motion_baselines",  # measures every learner's selection time
         "motion_topk",
+        "scaling_fit_learner",
+        "scaling_table",
+        "motion_sweep_cell",  # the tiny budget sweep fits kissme_local (costs unchanged)
+        "motion_sweep_table",
+        "motion_online_run",
+        "motion_online_table",
         "all",
     }
+    sizes = TINY["motion"]["scaling"]["sizes"]
+    assert sorted(w for r, w in jobs if r == "scaling_fit_learner") == sorted(
+        f"size={s}, learner=kissme_local" for s in sizes
+    )
+    assert [w for r, w in jobs if r == "motion_online_run"] == ["method=kissme_local"]
 
 
 def test_changing_eps_reruns_the_split_and_what_depends_on_it(built):
@@ -155,7 +166,14 @@ def test_changing_eps_reruns_the_split_and_what_depends_on_it(built):
     assert sum(r == "near_far_split" for r, _ in jobs) == 3
     assert "motion_near_far_split" in rules
     # the expensive motion steps do not depend on eps
-    assert not rules & {"motion_problems", "motion_plan_shard", "motion_costs_shard"}
+    assert not rules & {
+        "motion_problems",
+        "motion_plan_shard",
+        "motion_costs_shard",
+        "scaling_costs_shard",
+        "motion_sweep_data",
+    }
+    assert "motion_sweep_cell" in rules  # refits on the unchanged costs
 
 
 @pytest.mark.parametrize(
@@ -176,6 +194,13 @@ def test_changing_eps_reruns_the_split_and_what_depends_on_it(built):
         (lambda c: c["motion"]["adapt"].update(n_trials=0), "n_trials"),
         (lambda c: c["sweeps"]["eps"].update(param="epsilon"), "param"),
         (lambda c: c["sweeps"]["eps"].update(values="0.1,0.2"), "values"),
+        (lambda c: c["motion"]["scaling"].update(sizes=[3, 40]), "motion.scaling.sizes"),
+        (lambda c: c["motion"]["online"].update(n_problems=0), "n_problems"),
+        (lambda c: c["motion"]["online"].update(n_problems=50), "motion.online.n_problems"),
+        (lambda c: c["motion_sweeps"]["adapt_budget"].update(param="budget"), "param"),
+        (lambda c: c["motion_sweeps"]["adapt_budget"].update(n_test=99), "n_test"),
+        (lambda c: c["motion_sweeps"]["adapt_budget"].update(values=[2.5]), "integers"),
+        (lambda c: c["motion_sweeps"].update(eps=c["motion_sweeps"]["adapt_budget"]), "taken"),
     ],
 )
 def test_invalid_config_fails_before_any_job_with_the_key(tmp_path, mutate, key):
@@ -369,3 +394,119 @@ def test_topk_failure_falls_with_k_and_matches_the_costs(built):
     expect = np.mean(cost[rows, ranking[:, 0]] * cost[rows, ranking[:, 1]])
     got = topk[(topk["learner"] == "euclidean") & (topk["k"] == 2)]["failure_rate"].item()
     assert got == pytest.approx(expect, abs=1e-12)
+
+
+# --------------------------------------------------------------------------- library scaling
+
+
+def test_library_sizes_are_prefixes_of_one_pool_with_their_own_edges(built):
+    res = built / "results"
+    sizes = TINY["motion"]["scaling"]["sizes"]
+    main_size = TINY["motion"]["pools"]["library"]
+    edges = TINY["motion"]["edges_per_problem"]
+    with np.load(res / "motion" / "seed0" / "data.npz") as z:
+        main = dict(z)
+    with np.load(res / "motion" / "seed0" / "pool.npz") as z:
+        pool_X = z["X"]
+    assert pool_X.shape[0] == max(sizes)
+    for size in sizes:
+        with np.load(res / "sweeps" / "library_size" / f"size~{size}" / "data.npz") as z:
+            cell = dict(z)
+        np.testing.assert_array_equal(cell["primitives"], pool_X[:size])
+        assert cell["test_cost"].shape == (main["test_cost"].shape[0], size)
+        assert not np.isnan(cell["test_cost"]).any()
+        # the columns the main library has are the main study's costs
+        k = min(size, main_size)
+        np.testing.assert_array_equal(cell["test_cost"][:, :k], main["test_cost"][:, :k])
+        # every training problem has its edges among this size's primitives
+        known = ~np.isnan(cell["train_cost"])
+        assert (known.sum(axis=1) == min(edges, size)).all()
+        if size == main_size:  # the main size is the main study, array for array
+            assert sorted(cell) == sorted(main)
+            for key, value in main.items():
+                np.testing.assert_array_equal(cell[key], value, err_msg=key)
+
+
+def test_scaling_table_recomputed_from_the_saved_arrays(built):
+    from primsel.evaluation import adaptation_loss
+    from primsel.learners import load_learner
+
+    d = built / "results" / "sweeps" / "library_size"
+    table = pd.read_csv(d / "table.csv")
+    sizes = TINY["motion"]["scaling"]["sizes"]
+    assert set(table["size"]) == set(sizes)
+    assert set(table["method"]) == {*TINY["learners"], "fullscan"}
+    best = table.groupby("size")["best_cost"].first().loc[sorted(sizes)].to_numpy()
+    assert np.all(np.diff(best) <= 1e-12), "a larger library cannot have a worse best primitive"
+    times = pd.read_csv(d / "selection_time.csv")
+    assert len(times) == len(table) and (times["single_median_s"] > 0).all()
+    for size in sizes:
+        with np.load(d / f"size~{size}" / "data.npz") as z:
+            X, cost = z["test_X"], z["test_cost"]
+        for learner in ("euclidean", "lmnn_local"):
+            sel = load_learner(d / f"size~{size}" / learner / "model.npz").select(X)
+            row = table[(table["size"] == size) & (table["method"] == learner)].iloc[0]
+            assert row["test_loss"] == pytest.approx(adaptation_loss(cost, sel)["loss"])
+            assert row["best_cost"] == pytest.approx(cost.min(axis=1).mean())
+
+
+def test_adding_a_library_size_runs_only_its_jobs(built):
+    cfg = copy.deepcopy(TINY)
+    cfg["motion"]["scaling"]["sizes"].append(4)  # below the largest: no new test columns
+    write_config(built, cfg)
+    try:
+        jobs = planned_jobs(built)
+    finally:
+        write_config(built, TINY)
+    shards = TINY["motion"]["adapt"]["shards"]
+    expected = [
+        *[("scaling_costs_shard", f"kind=train, size=4, shard={s}") for s in range(shards)],
+        ("scaling_data", "size=4"),
+        ("scaling_near_far_split", "size=4"),
+        *[("scaling_fit_learner", f"size=4, learner={name}") for name in TINY["learners"]],
+        ("scaling_table", ""),
+        ("all", ""),
+    ]
+    assert jobs == sorted(expected)
+
+
+# --------------------------------------------------------------------------- motion sweeps
+
+
+def test_motion_sweep_at_the_study_budget_reproduces_its_costs(built):
+    res = built / "results"
+    sweep = TINY["motion_sweeps"]["adapt_budget"]
+    n_train, n_test = sweep["n_train"], sweep["n_test"]
+    with np.load(res / "motion" / "seed0" / "data.npz") as z:
+        main = dict(z)
+    study_budget = TINY["motion"]["adapt"]["max_rounds"]
+    assert study_budget in sweep["values"]
+    for value in sweep["values"]:
+        with np.load(res / "sweeps" / "adapt_budget" / f"max_rounds~{value}" / "data.npz") as z:
+            cell = dict(z)
+        assert cell["test_cost"].shape == (n_test, main["test_cost"].shape[1])
+        np.testing.assert_array_equal(cell["primitives"], main["primitives"])
+        if value == study_budget:
+            np.testing.assert_array_equal(cell["test_cost"], main["test_cost"][:n_test])
+            np.testing.assert_array_equal(cell["train_cost"], main["train_cost"][:n_train])
+    table = pd.read_csv(res / "sweeps" / "adapt_budget" / "table.csv")
+    assert set(table["learner"]) == set(sweep["learners"])
+    assert sorted(table["value"]) == sorted(sweep["values"] * len(sweep["learners"]))
+
+
+def test_adding_a_motion_sweep_value_runs_only_its_cell(built):
+    cfg = copy.deepcopy(TINY)
+    cfg["motion_sweeps"]["adapt_budget"]["values"].append(20)
+    write_config(built, cfg)
+    try:
+        jobs = planned_jobs(built)
+    finally:
+        write_config(built, TINY)
+    assert jobs == sorted(
+        [
+            ("motion_sweep_data", "msweep=adapt_budget, cell=max_rounds~20"),
+            ("motion_sweep_cell", "msweep=adapt_budget, cell=max_rounds~20"),
+            ("motion_sweep_table", "msweep=adapt_budget"),
+            ("all", ""),
+        ]
+    )

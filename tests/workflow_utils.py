@@ -98,6 +98,17 @@ TIMING_FILES = (
     "topk.md",  # shows expected online times
     "topk.png",
     "topk.pdf",
+    "selection_time.csv",  # library-size scaling: measured selection times
+    "scaling_summary.md",
+    "scaling.png",
+    "scaling.pdf",
+    "adaptation_report.md",  # quotes the calibration timings
+    "_online.npz",  # the measured online pipeline: wall times throughout
+    "online.csv",
+    "online_summary.csv",
+    "online.md",
+    "online.png",
+    "online.pdf",
 )
 
 

@@ -13,6 +13,10 @@ class ConfigError(ValueError):
     """An invalid configuration value (the message names the key)."""
 
 
+#: Motion sweep parameters taking integers (primsel.motion.sweep uses the same tuple).
+MOTION_INTEGER_PARAMS = ("max_rounds", "taper", "merge_gap", "n_trials", "edges_per_problem")
+
+
 def _allowed_params(learner: str) -> list[str]:
     from primsel.learners import LEARNERS
 
@@ -41,6 +45,11 @@ def check_config(config: dict) -> None:
     """Raise :class:`ConfigError` for the first semantic problem found."""
     check_learner_params(config.get("learner_params", {}))
     for name, sweep in (config.get("sweeps") or {}).items():
+        if name == "library_size":
+            raise ConfigError(
+                "sweeps.library_size: the name is taken by the motion library-size scaling "
+                "(motion.scaling, results/sweeps/library_size/); rename the sweep"
+            )
         datasets = set((config.get("synthetic") or {}).get("datasets", {}))
         if sweep["dataset"] not in datasets:
             raise ConfigError(
@@ -50,6 +59,7 @@ def check_config(config: dict) -> None:
     motion = config.get("motion")
     if motion:
         check_motion(motion)
+        check_motion_sweeps(config.get("motion_sweeps") or {}, motion, config.get("sweeps") or {})
     syn = config.get("synthetic")
     if syn:
         defined = set(syn["datasets"])
@@ -81,6 +91,18 @@ def check_motion(m: dict) -> None:
             f"motion.pools.library_candidates ({pools['library_candidates']}) must be >= "
             f"motion.pools.library ({pools['library']})"
         )
+    sizes = m.get("scaling", {}).get("sizes", [])
+    if sizes and max(sizes) > pools["library_candidates"]:
+        raise ConfigError(
+            f"motion.scaling.sizes: {max(sizes)} is larger than the pool of "
+            f"motion.pools.library_candidates ({pools['library_candidates']})"
+        )
+    online = m.get("online")
+    if online and online["n_problems"] > pools["test"]:
+        raise ConfigError(
+            f"motion.online.n_problems ({online['n_problems']}) must be <= "
+            f"motion.pools.test ({pools['test']})"
+        )
     if m["edges_per_problem"] > pools["library"]:
         raise ConfigError(
             f"motion.edges_per_problem ({m['edges_per_problem']}) must be <= "
@@ -99,3 +121,31 @@ def check_motion(m: dict) -> None:
         raise ConfigError(
             f"motion.figure2.problem must be a library index in [0, {pools['library']})"
         )
+
+
+def check_motion_sweeps(sweeps: dict, motion: dict, synthetic_sweeps: dict) -> None:
+    pools = motion["pools"]
+    for name, sweep in sweeps.items():
+        key = f"motion_sweeps.{name}"
+        if name in synthetic_sweeps or name == "library_size":
+            raise ConfigError(
+                f"{key}: the name is taken (by sweeps.{name} or the library-size scaling); "
+                "sweep names share results/sweeps/"
+            )
+        for split in ("train", "test"):
+            if sweep[f"n_{split}"] > pools[split]:
+                raise ConfigError(
+                    f"{key}.n_{split} ({sweep[f'n_{split}']}) must be <= motion.pools.{split} "
+                    f"({pools[split]})"
+                )
+        param, values = sweep["param"], sweep["values"]
+        if param in MOTION_INTEGER_PARAMS and any(float(v) != int(v) for v in values):
+            raise ConfigError(f"{key}.values: {param} takes integers, got {values}")
+        low = {"n_trials": 1, "edges_per_problem": 1, "length_cap": 1}.get(param, 0)
+        if any(v < low for v in values):
+            raise ConfigError(f"{key}.values: {param} must be >= {low}, got {values}")
+        if param == "edges_per_problem" and max(values) > pools["library"]:
+            raise ConfigError(
+                f"{key}.values: edges_per_problem must be <= motion.pools.library "
+                f"({pools['library']}), got {max(values)}"
+            )

@@ -140,3 +140,43 @@ def plot_topk(df: pd.DataFrame, png, pdf=None) -> None:
     b.legend(fontsize=7)
     fig.tight_layout()
     save_figure(fig, png, pdf)
+
+
+def plot_library_scaling(losses: pd.DataFrame, times: pd.DataFrame, png, pdf=None) -> None:
+    """Test loss (left) and selection time per query (right) against the library size.
+
+    ``losses``: columns size, method, test_loss; ``times``: size, method, single_median_s.
+    One line per method; the full collision scan dashed.
+    """
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.9))
+    for i, method in enumerate(dict.fromkeys(losses["method"])):
+        kw = {
+            "marker": "o",
+            "color": plt.get_cmap("tab10")(i % 10),
+            "label": {**LEARNER_LABELS, "fullscan": "Full scan (not a learner)"}.get(
+                method, method
+            ),
+            "linestyle": "--" if method == "fullscan" else "-",
+        }
+        sub = losses[losses["method"] == method].sort_values("size")
+        a.plot(sub["size"], sub["test_loss"], **kw)
+        sub = times[times["method"] == method].sort_values("size")
+        b.plot(sub["size"], sub["single_median_s"] * 1e6, **kw)
+    if "best_cost" in losses:
+        best = losses.groupby("size")["best_cost"].first().sort_index()
+        # not a loss: the mean cost of the best primitive, which a loss is measured from
+        a.plot(best.index, best.to_numpy(), ":", color="black", label="best primitive's cost")
+        a.legend(fontsize=7, loc="upper left", handles=a.get_lines()[-1:])
+    a.set_xlabel("library size (primitives)")
+    a.set_ylabel("average test loss")
+    b.set_xlabel("library size (primitives)")
+    b.set_ylabel("selection time per query (µs)")
+    b.set_yscale("log")
+    for ax in (a, b):
+        ax.set_xscale("log", base=2)
+        sizes = sorted(losses["size"].unique())
+        ax.set_xticks(sizes, [str(s) for s in sizes])
+        ax.grid(alpha=0.3)
+    b.legend(fontsize=7)
+    fig.tight_layout()
+    save_figure(fig, png, pdf)

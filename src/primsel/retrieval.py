@@ -33,6 +33,7 @@ not in the formula (add it separately; it is microseconds against milliseconds).
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Mapping
 
@@ -278,8 +279,54 @@ def selection_flops(kind: str, k: int, d: int, rank: int | None = None) -> dict[
     raise ValueError(f"kind must be 'local', 'global' or 'none', got {kind!r}")
 
 
+# --------------------------------------------------------------------------- scaling fits
+
+
+def linear_time_model(sizes, seconds) -> dict[str, float]:
+    """Least-squares fit ``seconds = intercept_s + per_primitive_s * size``.
+
+    The selection time of a local metric grows linearly in the library size (k d^2 per
+    query); a global metric's k-d tree query and the per-call overhead are near flat.
+    """
+    k = np.asarray(sizes, dtype=np.float64)
+    t = np.asarray(seconds, dtype=np.float64)
+    if k.ndim != 1 or k.shape != t.shape or k.size < 2:
+        raise ValueError("need at least two (size, seconds) pairs of equal length")
+    if np.unique(k).size < 2:
+        raise ValueError("need at least two distinct sizes")
+    if not np.all(np.isfinite(t)):
+        raise ValueError("seconds must be finite")
+    slope, intercept = np.polyfit(k, t, 1)
+    return {"intercept_s": float(intercept), "per_primitive_s": float(slope)}
+
+
+def crossover_size(a: Mapping[str, float], b: Mapping[str, float]) -> float:
+    """Smallest library size from which linear model ``a`` stays slower than ``b``.
+
+    0 when ``a`` is slower at every size >= 0; ``inf`` when ``a`` grows no faster than
+    ``b`` and so is not slower for all large libraries.
+    """
+    da = a["intercept_s"] - b["intercept_s"]
+    ds = a["per_primitive_s"] - b["per_primitive_s"]
+    if ds > 0:
+        return max(0.0, -da / ds)
+    if ds == 0 and da > 0:
+        return 0.0
+    return math.inf
+
+
+def size_reaching(model: Mapping[str, float], seconds: float) -> float:
+    """Library size at which the linear model's time reaches ``seconds`` (inf if never)."""
+    if model["per_primitive_s"] <= 0:
+        return 0.0 if model["intercept_s"] >= seconds else math.inf
+    return max(0.0, (seconds - model["intercept_s"]) / model["per_primitive_s"])
+
+
 __all__ = [
     "COLUMN_SUFFIXES",
+    "crossover_size",
+    "linear_time_model",
+    "size_reaching",
     "library_subset",
     "selection_flops",
     "selection_time_per_query",

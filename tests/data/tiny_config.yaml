@@ -38,6 +38,8 @@ sweeps:
     param: eps
     values: [0.0, 0.2]
     learners: [euclidean, kissme_local]
+motion_sweeps:
+  adapt_budget: {param: max_rounds, values: [5, 10], n_train: 6, n_test: 4, learners: [euclidean, kissme_local]}
 motion:
   seeds: [0]
   arm:
@@ -45,7 +47,7 @@ motion:
     start: [0.7853981633974483, -0.7853981633974483, 0.0, 0.0]
     goal: [2.356194490192345, 0.7853981633974483, 0.0, 0.0]
   problems: {min_obstacles: 1, max_obstacles: 6, box: 1.2, min_radius: 0.05, max_radius: 0.25, grid: 10}
-  pools: {library: 5, library_candidates: 8, train: 8, test: 6}
+  pools: {library: 5, library_candidates: 10, train: 8, test: 10}
   planning: {termination: vertices, time_limit_s: 1.0, n_vertices: 400, simplify: true, shards: 2}
   adapt: {resolution: 0.05, sigma_deg: 5.0, taper: 20, merge_gap: 20, max_rounds: 10, length_cap: 4.0, time_limit_s: null, n_trials: 10, shards: 2}
   edges_per_problem: 3
@@ -58,3 +60,5 @@ motion:
     fullscan: {}
   timing_repeats: 1
   topk_max: 3
+  scaling: {sizes: [3, 5, 7]}
+  online: {n_problems: 9, plan_time_s: 0.2, rrtconnect_cap_s: 2.0, baselines: [lightning, fullscan]}

@@ -180,3 +180,178 @@ def test_bad_inputs(hand_case, arm):
         run_online(lambda i: 0, [np.zeros(3)], None, None, paths, arm)
     with pytest.raises(ValueError, match="plan_time_s"):
         run_online(lambda i: 0, problems, None, None, paths, arm, plan_time_s=0)
+
+
+# --------------------------------------------------------------------------- tables, figure
+
+
+def test_random_learner_draws_per_problem_and_progress_is_reported(hand_case, arm):
+    from primsel.learners import RandomSelector
+
+    paths, problems = hand_case
+    X = np.random.default_rng(0).random((40, 3))
+    sel = RandomSelector(random_state=1).fit(np.eye(3)[:2], X, np.zeros((40, 2)))
+    fn = make_select_fn(sel, X=X)
+    picks = [fn(i) for i in range(40)]
+    np.testing.assert_array_equal(picks, sel.select(X))  # the study's batch draw
+    assert len(set(picks)) == 2  # not one primitive for every single query
+    seen = []
+    out = run_online(
+        lambda i: 0,
+        problems,
+        None,
+        None,
+        paths,
+        arm,
+        fallback=None,
+        progress=lambda done, o: seen.append((done, int(o["success"][:done].sum()))),
+    )
+    assert seen == [(1, 1), (2, 1), (3, 1)] and out["success"].sum() == 1
+    counts = []
+    run_planner_baseline(
+        problems[:1], arm, "rrtconnect", 0.5, progress=lambda done, o: counts.append(done)
+    )
+    assert counts == [1]
+
+
+def _fake_runs():
+    """Hand-made results on 4 problems: PRM* fails problem 3; 'learned' adapts on 0-1 and
+    falls back (solved) on 2, fails on 3; RRTConnect solves all but 3 fast."""
+    ids = np.array([5, 6, 7, 8])
+    prm = {
+        "problem_id": ids,
+        "total_s": np.array([1.0, 1.0, 1.0, 1.0]),
+        "solve_s": np.ones(4),
+        "success": np.array([True, True, True, False]),
+        "path_length": np.array([2.0, 2.0, 4.0, np.nan]),
+        "vertices": np.zeros(4, dtype=np.int64),
+    }
+    rrt = {
+        **prm,
+        "total_s": np.array([0.001, 0.001, 0.002, 2.0]),
+        "path_length": np.array([3.0, 2.0, 4.0, np.nan]),
+    }
+    learned = {
+        "problem_id": ids,
+        "selected": np.array([0, 1, 1, 0]),
+        "select_s": np.full(4, 1e-4),
+        "adapt_s": np.array([1e-3, 1e-3, 2e-3, 2e-3]),
+        "adapt_success": np.array([True, True, False, False]),
+        "fallback_ran": np.array([False, False, True, True]),
+        "fallback_success": np.array([False, False, True, False]),
+        "fallback_s": np.array([0.0, 0.0, 1.0, 1.0]),
+        "total_s": np.array([1.1e-3, 1.1e-3, 1.0021, 1.0021]),
+        "success": np.array([True, True, True, False]),
+        "path_length": np.array([3.0, 2.0, 4.0, np.nan]),
+    }
+    return {"learned": learned, "prmstar": prm, "rrtconnect": rrt}
+
+
+def test_online_rows_one_per_problem_and_method():
+    from primsel.motion.online import online_rows
+
+    rows = online_rows(_fake_runs())
+    assert len(rows) == 12
+    assert [r["method"] for r in rows[::4]] == ["learned", "prmstar", "rrtconnect"]
+    first = rows[0]
+    assert first["problem_id"] == 5 and first["selected"] == 0 and first["adapt_success"]
+    assert first["path_ratio_vs_prmstar"] == 1.5
+    assert np.isnan(rows[3]["path_ratio_vs_prmstar"])  # neither solved problem 8
+    planner = rows[4]
+    assert planner["selected"] is None and planner["fallback_ran"] is None
+    assert planner["path_ratio_vs_prmstar"] == 1.0 and planner["total_s"] == 1.0
+    bad = _fake_runs()
+    bad["rrtconnect"] = {**bad["rrtconnect"], "problem_id": np.array([5, 6, 7, 9])}
+    with pytest.raises(ValueError, match="same problems"):
+        online_rows(bad)
+
+
+def test_speedup_interval_is_paired_and_deterministic():
+    from primsel.motion.online import speedup_interval
+
+    t_ref = np.array([1.0, 1.0, 1.0, 1.0])
+    lo, hi = speedup_interval(t_ref / 4, t_ref)
+    assert lo == pytest.approx(4.0) and hi == pytest.approx(4.0)  # constant ratio
+    t = np.array([0.001, 0.001, 1.0, 1.0])
+    a = speedup_interval(t, t_ref, seed=3)
+    assert a == speedup_interval(t, t_ref, seed=3)
+    assert a[0] < t_ref.mean() / t.mean() < a[1]
+    with pytest.raises(ValueError, match="equal-length"):
+        speedup_interval(t, t_ref[:3])
+
+
+def test_online_summary_formula_beside_measurement():
+    from primsel.motion.online import online_summary
+
+    runs = _fake_runs()
+    rows = online_summary(runs, nominal_adapt_s=0.1, nominal_plan_s=1.0, n_boot=200)
+    assert [(r["problems"], r["method"]) for r in rows] == [
+        (s, m) for s in ("all", "prmstar_solved") for m in runs
+    ]
+    learned, prm, rrt = rows[:3]
+    assert learned["n_problems"] == 4 and learned["fallback_rate"] == 0.5
+    assert learned["success_rate"] == 0.75
+    # the paper's formula with the measured fallback rate and nominal times
+    assert learned["formula_nominal_s"] == pytest.approx(0.5 * 0.1 + 0.5 * 1.0)
+    assert learned["formula_nominal_speedup"] == pytest.approx(1 / 0.55)
+    # ... and with measured times: t_sel+adapt + f t_PRM*
+    t_adapt = (1.1e-3 * 2 + 2.1e-3 * 2) / 4
+    assert learned["formula_adapt_s"] == pytest.approx(t_adapt)
+    assert learned["formula_plan_s"] == pytest.approx(1.0)
+    assert learned["formula_measured_s"] == pytest.approx(t_adapt + 0.5)
+    assert learned["mean_s"] == pytest.approx(runs["learned"]["total_s"].mean())
+    assert learned["speedup_vs_prmstar"] == pytest.approx(1.0 / learned["mean_s"])
+    assert learned["speedup_vs_rrtconnect"] == pytest.approx(
+        runs["rrtconnect"]["total_s"].mean() / learned["mean_s"]
+    )
+    assert learned["speedup_vs_prmstar_lo"] <= learned["speedup_vs_prmstar"]
+    assert learned["speedup_vs_prmstar_hi"] >= learned["speedup_vs_prmstar"]
+    assert np.isnan(prm["formula_nominal_s"]) and prm["fallback_rate"] == 0.0
+    assert rrt["speedup_vs_rrtconnect"] == 1.0
+    solved = rows[3]
+    assert solved["n_problems"] == 3 and solved["success_rate"] == 1.0
+    assert solved["fallback_rate"] == pytest.approx(1 / 3)
+
+
+def test_online_markdown_and_figure(tmp_path):
+    from primsel.motion.online import online_markdown, online_summary
+    from primsel.motion.online_plots import outcomes, plot_online_times
+
+    runs = _fake_runs()
+    rows = online_summary(runs, nominal_adapt_s=0.1, nominal_plan_s=1.0, n_boot=200)
+    md = online_markdown(
+        rows,
+        n_primitives=2,
+        seed=0,
+        plan_time_s=1.0,
+        rrtconnect_cap_s=10.0,
+        nominal_adapt_s=0.1,
+        nominal_plan_s=1.0,
+        learners=["learned"],
+    )
+    assert "### All 4 problems" in md and "### The 3 problems PRM* solved" in md
+    assert "Best learner by mean time: learned" in md
+    assert "T = (1 - f) 0.1 s + f 1 s" in md
+    table = [line for line in md.splitlines() if line.startswith("| learned |")]
+    assert len(table) == 3  # all problems, PRM*-solved, formula
+    assert "| 0.50 | 0.550 s | 1.82x |" in table[2]
+    assert "| PRM* from scratch | 0.75 | - | 1.000 s |" in md
+    easy = {name: {**r, "success": np.ones(4, dtype=bool)} for name, r in runs.items()}
+    kw = dict(
+        n_primitives=2,
+        seed=0,
+        plan_time_s=1.0,
+        rrtconnect_cap_s=10.0,
+        nominal_adapt_s=0.1,
+        nominal_plan_s=1.0,
+    )
+    md_easy = online_markdown(online_summary(easy, nominal_adapt_s=0.1, nominal_plan_s=1.0), **kw)
+    assert "PRM* solved all 4 problems" in md_easy and "problems PRM* solved\n" not in md_easy
+    np.testing.assert_array_equal(
+        outcomes(runs["learned"]), ["adapted", "adapted", "fallback", "failed"]
+    )
+    np.testing.assert_array_equal(outcomes(runs["prmstar"])[2:], ["planned", "failed"])
+    png, pdf = tmp_path / "online.png", tmp_path / "online.pdf"
+    plot_online_times(runs, png, pdf, marks={"nominal 0.1 s": 0.1})
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and pdf.stat().st_size > 0
+    assert b"CreationDate" not in pdf.read_bytes()

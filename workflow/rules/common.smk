@@ -82,6 +82,10 @@ SYN_TABLES = SYN["tables"]
 MOTION = config["motion"]
 MOTION_SEEDS = list(MOTION["seeds"])
 MOTION_DIR = "results/motion/seed{seed}"
+# The planned pool: the main library is its first pools.library primitives, the
+# library-size scaling takes other prefixes of it (no problem is planned twice).
+SCALING_SIZES = list(MOTION["scaling"]["sizes"])
+MOTION_POOL_SIZE = max([MOTION["pools"]["library"], *SCALING_SIZES])
 SYN_DATASETS = list(dict.fromkeys(d for names in SYN_TABLES.values() for d in names))
 
 
@@ -90,6 +94,9 @@ wildcard_constraints:
     learner="|".join(LEARNERS),
     seed=r"\d+",
     group=r"synthetic/[a-z][a-z0-9_]*",
+    # the synthetic sweeps by name (results/sweeps/library_size/ is the motion scaling)
+    sweep="|".join(config.get("sweeps") or {}) or "(?!)",
+    msweep="|".join(config.get("motion_sweeps") or {}) or "(?!)",
 
 
 def group_seeds(group):
@@ -173,9 +180,93 @@ def sweep_cell_setup(wildcards):
     }
 
 
+# Motion sweeps (adaptation settings): same folder layout, their own cell rule.
+MOTION_SWEEPS = config.get("motion_sweeps") or {}
+MOTION_SWEEP_CELLS = {
+    name: dict(
+        zip(
+            Paramspace(pd.DataFrame({s["param"]: s["values"]})).instance_patterns,
+            s["values"],
+        )
+    )
+    for name, s in MOTION_SWEEPS.items()
+}
+
+
+def motion_sweep_data_setup(wildcards):
+    """What a motion sweep cell's costs depend on (not eps or the learners: a changed
+    learner parameter refits the cell without recomputing its costs)."""
+    sweep = MOTION_SWEEPS[wildcards.msweep]
+    return {
+        "param": sweep["param"],
+        "value": MOTION_SWEEP_CELLS[wildcards.msweep][wildcards.cell],
+        "n_train": sweep["n_train"],
+        "n_test": sweep["n_test"],
+        "seed": MOTION_SEEDS[0],
+        "arm": MOTION["arm"],
+        "adapt": {
+            k: v for k, v in MOTION["adapt"].items() if k not in ("shards", "n_trials")
+        },
+        "n_trials": MOTION["adapt"]["n_trials"],
+        "edges_per_problem": MOTION["edges_per_problem"],
+    }
+
+
+def motion_sweep_fit_setup(wildcards):
+    sweep = MOTION_SWEEPS[wildcards.msweep]
+    return {
+        "param": sweep["param"],
+        "value": MOTION_SWEEP_CELLS[wildcards.msweep][wildcards.cell],
+        "seed": MOTION_SEEDS[0],
+        "eps": config["near_far"]["eps"],
+        "learner_params": {
+            name: config["learner_params"].get(name, {}) for name in sweep["learners"]
+        },
+    }
+
+
 def sweep_targets():
     return [
         f"results/sweeps/{name}/{kind}"
-        for name in SWEEPS
+        for name in [*SWEEPS, *MOTION_SWEEPS]
         for kind in ("table.csv", "plot.png")
+    ]
+
+
+# Library-size scaling (scaling.smk): the first motion seed, one folder per size.
+SCALE_SEED = MOTION_SEEDS[0]
+SCALE_SRC = f"results/motion/seed{SCALE_SEED}"
+SCALE_DIR = "results/sweeps/library_size"
+SCALE_CELLS = list(Paramspace(pd.DataFrame({"size": SCALING_SIZES})).instance_patterns)
+SCALE_CELL = f"{SCALE_DIR}/size~{{size}}"
+MAIN_LIBRARY = MOTION["pools"]["library"]
+
+
+def scaling_cost_files(kind, size, suffix):
+    shards = range(MOTION["adapt"]["shards"])
+    return [f"{SCALE_DIR}/costs/{kind}_size{size}_shard{s}{suffix}" for s in shards]
+
+
+def scaling_shards(wildcards, suffix):
+    """Cost shards of one size: its own training edges (the main study's at the main size),
+    the main test columns plus, beyond the main size, the extra test columns."""
+    size = int(wildcards.size)
+    if size == MAIN_LIBRARY:
+        train = motion_cost_files("train", "costs" if suffix == ".npz" else "timing")
+    else:
+        train = scaling_cost_files("train", size, suffix)
+    test = motion_cost_files("test", "costs" if suffix == ".npz" else "timing")
+    if size > MAIN_LIBRARY:
+        test += scaling_cost_files("test", max(SCALING_SIZES), suffix)
+    seed = {"seed": SCALE_SEED}
+    return {
+        "train": [f.format(**seed) for f in train],
+        "test": [f.format(**seed) for f in test],
+    }
+
+
+def scaling_targets():
+    return [
+        f"{SCALE_DIR}/{name}"
+        for name in ("table.csv", "scaling_summary.md", "scaling.png")
     ]

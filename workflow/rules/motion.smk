@@ -61,6 +61,7 @@ rule motion_library:
         code=pkg(*MOTION_CODE),
     output:
         library=f"{MOTION_DIR}/library.npz",
+        pool=f"{MOTION_DIR}/pool.npz",
         summary=f"{MOTION_DIR}/planning_summary.json",
         timing=f"{MOTION_DIR}/planning_timing.json",
     log:
@@ -73,6 +74,7 @@ rule motion_library:
     params:
         arm=MOTION["arm"],
         n_library=MOTION["pools"]["library"],
+        n_pool=MOTION_POOL_SIZE,
         resolution=MOTION["adapt"]["resolution"],
     script:
         "../scripts/motion_library.py"
@@ -139,6 +141,7 @@ rule motion_adaptation_report:
     output:
         report="results/motion/adaptation_report.md",
         data="results/motion/adaptation_diagnostics.json",
+        timing="results/motion/adaptation_timing.json",
         png=report(
             "results/figures/adaptation_histogram.png",
             caption="../report/adaptation.rst",

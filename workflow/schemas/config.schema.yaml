@@ -98,10 +98,32 @@ properties:
           type: array
           minItems: 1
           items: {$ref: "#/$defs/learner_name"}
+  motion_sweeps:
+    type: object
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [param, values, n_train, n_test, learners]
+      properties:
+        param:
+          type: string
+          enum: [max_rounds, sigma_deg, taper, merge_gap, length_cap, n_trials, edges_per_problem]
+        values:
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: {type: number, minimum: 0}
+          description: "numbers (use --configfile: lists given with --config arrive as strings)"
+        n_train: {$ref: "#/$defs/positive_int"}
+        n_test: {$ref: "#/$defs/positive_int"}
+        learners:
+          type: array
+          minItems: 1
+          items: {$ref: "#/$defs/learner_name"}
   motion:
     type: object
     additionalProperties: false
-    required: [seeds, arm, problems, pools, planning, adapt, edges_per_problem, report, speedup, figure2, baselines, timing_repeats, topk_max]
+    required: [seeds, arm, problems, pools, planning, adapt, edges_per_problem, report, speedup, figure2, baselines, timing_repeats, topk_max, scaling, online]
     properties:
       seeds:
         type: array
@@ -190,6 +212,29 @@ properties:
           fullscan: {type: object}
       timing_repeats: {$ref: "#/$defs/positive_int"}
       topk_max: {$ref: "#/$defs/positive_int"}
+      scaling:
+        type: object
+        additionalProperties: false
+        required: [sizes]
+        properties:
+          sizes:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: integer, minimum: 2}
+            description: "library sizes (use --configfile: lists given with --config arrive as strings)"
+      online:
+        type: object
+        additionalProperties: false
+        required: [n_problems, plan_time_s, rrtconnect_cap_s, baselines]
+        properties:
+          n_problems: {$ref: "#/$defs/positive_int"}
+          plan_time_s: {type: number, exclusiveMinimum: 0}
+          rrtconnect_cap_s: {type: number, exclusiveMinimum: 0}
+          baselines:
+            type: array
+            uniqueItems: true
+            items: {type: string, enum: [lightning, fullscan]}
       figure2:
         type: object
         additionalProperties: false

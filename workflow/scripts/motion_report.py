@@ -5,7 +5,7 @@ import numpy as np
 from primsel.io import load_npz, write_json, write_text
 from primsel.motion.adaptation import adaptation_diagnostics
 from primsel.motion.problems import unpack_paths
-from primsel.motion.report import adaptation_report_markdown, plot_rate_histogram
+from primsel.motion.report import adaptation_report_markdown, plot_rate_histogram, split_timings
 from primsel.motion.study import make_adapt_params, make_arm, pool_problems
 from primsel.runtime import limit_threads, setup_logging
 from primsel.seeding import rng
@@ -38,7 +38,9 @@ diag = adaptation_diagnostics(
     full_study_pairs=p.n_full_pairs,
     arm=make_arm(p.arm),
 )
-write_json(snakemake.output.data, diag)
+rates, timing = split_timings(diag)
+write_json(snakemake.output.data, rates)
+write_json(snakemake.output.timing, timing)  # wall times vary run to run: kept apart
 write_text(snakemake.output.report, adaptation_report_markdown(diag))
 plot_rate_histogram(diag, snakemake.output.png, snakemake.output.pdf)
 log.info("report written")

@@ -177,6 +177,9 @@ def make_select_fn(
       ``select_problems`` does outside its timed region; ``select(i)`` then does the timed
       part of ``select_problems`` for problem i (obstacle tables, invalid-state counts,
       argmin), with the same result.
+    * the ``random`` learner: its draw depends only on the number of queries (one query
+      always gets the same primitive), so the selection of all of ``X`` is drawn once here,
+      as in the study's evaluation, and ``select(i)`` returns its i-th entry.
     * a plain callable is returned unchanged.
     """
     from primsel.baselines import CollisionCountSelector, _count_invalid
@@ -210,6 +213,18 @@ def make_select_fn(
         X = np.asarray(X, dtype=np.float64)
         if X.ndim != 2:
             raise ValueError(f"X must be (n, d), got shape {X.shape}")
+        from primsel.learners.simple import RandomSelector
+
+        if isinstance(selector, RandomSelector):
+            # RandomSelector's draw depends only on the number of queries, so one query at
+            # a time would give the same primitive for every problem; draw for the whole
+            # set once (the study's evaluation does the same) and hand out its entries.
+            drawn = np.asarray(selector.select(X), dtype=np.int64)
+
+            def select_random(i: int) -> int:
+                return int(drawn[i])
+
+            return select_random
 
         def select_feat(i: int) -> int:
             return int(selector.select(X[i : i + 1])[0])
@@ -242,6 +257,7 @@ def run_online(
     trial: int = 0,
     warmup: bool = True,
     return_paths: bool = False,
+    progress: Callable[[int, dict], None] | None = None,
 ) -> dict:
     """Run select -> adapt once -> (on failure) plan from scratch on every problem.
 
@@ -261,6 +277,9 @@ def run_online(
     ``success`` (a verified path came out), ``path_length`` (joint-space length of the
     final path, NaN without one), ``problem_id``; with ``return_paths`` also ``paths``, a
     list of the final (m, 4) paths (None without one), for checking them.
+
+    ``progress(done, out)``, if given, is called after each problem (untimed) with the
+    number of problems done and the arrays filled so far, e.g. to log.
     """
     if not isinstance(adapt_params, AdaptParams):
         raise TypeError("adapt_params must be an AdaptParams")
@@ -346,6 +365,8 @@ def run_online(
                 out["path_length"][i] = r.cost
                 final[i] = r.path
         out["total_s"][i] = out["select_s"][i] + out["adapt_s"][i] + out["fallback_s"][i]
+        if progress is not None:
+            progress(i + 1, out)
     if return_paths:
         out["paths"] = final
     return out
@@ -361,6 +382,7 @@ def run_planner_baseline(
     problem_ids=None,
     resolution: float = DEFAULT_RESOLUTION,
     warmup: bool = True,
+    progress: Callable[[int, dict], None] | None = None,
 ) -> dict[str, np.ndarray]:
     """Plan every problem from scratch: PRM* for ``time_limit_s`` (the paper's baseline, 1 s)
     or RRTConnect to the first solution (``time_limit_s`` a cap).
@@ -368,7 +390,7 @@ def run_planner_baseline(
     Seeds as the online fallback (:func:`plan_seed`).  Returns arrays of length n:
     ``problem_id``, ``total_s`` (wall time of the whole call: set-up, solve, simplification,
     verification), ``solve_s`` (inside OMPL's solve), ``success``, ``path_length`` (NaN when
-    unsolved), ``vertices``.
+    unsolved), ``vertices``.  ``progress(done, out)`` as in :func:`run_online`.
     """
     planner = _check_planner(planner)
     if not isinstance(arm, Arm):
@@ -395,6 +417,8 @@ def run_planner_baseline(
         out["success"][i] = r.solved
         out["path_length"][i] = r.cost
         out["vertices"][i] = r.vertices
+        if progress is not None:
+            progress(i + 1, out)
     return out
 
 
@@ -445,12 +469,361 @@ def summarize(
     return rows
 
 
+# --------------------------------------------------------------------------- tables
+
+#: Display names of the methods of the online tables that are not learners.
+METHOD_LABELS = {
+    "lightning": "Lightning-style (not a learner)",
+    "fullscan": "Full scan (not a learner)",
+    "prmstar": "PRM* from scratch",
+    "rrtconnect": "RRTConnect from scratch",
+}
+
+#: The row sets of :func:`online_summary` (column ``problems``).
+SUMMARY_SETS = ("all", "prmstar_solved")
+
+
+def method_label(name: str) -> str:
+    """Display name of an online method (a learner's paper name, else ``METHOD_LABELS``)."""
+    from primsel.tables import LEARNER_LABELS
+
+    return LEARNER_LABELS.get(name, METHOD_LABELS.get(name, name))
+
+
+def _is_pipeline(run: dict) -> bool:
+    """True for a :func:`run_online` result, False for a from-scratch planner's."""
+    return "select_s" in run
+
+
+def _same_problems(runs: dict, reference: str) -> np.ndarray:
+    if reference not in runs:
+        raise ValueError(f"reference {reference!r} is not among the runs {sorted(runs)}")
+    ids = np.asarray(runs[reference]["problem_id"])
+    for name, r in runs.items():
+        if not np.array_equal(np.asarray(r["problem_id"]), ids):
+            raise ValueError(f"run {name!r} is not on the same problems as {reference!r}")
+    return ids
+
+
+def online_rows(runs: dict[str, dict[str, np.ndarray]], reference: str = "prmstar") -> list[dict]:
+    """One row per problem per method (methods in the order of ``runs``).
+
+    Columns: ``method``, ``problem_id``, ``selected``, ``select_s``, ``adapt_s``,
+    ``adapt_success``, ``fallback_ran``, ``fallback_success`` (None for a from-scratch
+    planner, which has no such stages), ``total_s``, ``success``, ``path_length`` (NaN
+    without a path) and ``path_ratio_vs_<reference>``: path length over the reference's
+    on the same problem, NaN unless both solved it.
+    """
+    ids = _same_problems(runs, reference)
+    ref = runs[reference]
+    ref_len = np.where(ref["success"], ref["path_length"], np.nan)
+    rows = []
+    for name, r in runs.items():
+        pipe = _is_pipeline(r)
+        ratio = np.where(r["success"], r["path_length"], np.nan) / ref_len
+        for i, pid in enumerate(ids):
+            rows.append(
+                {
+                    "method": name,
+                    "problem_id": int(pid),
+                    "selected": int(r["selected"][i]) if pipe else None,
+                    "select_s": float(r["select_s"][i]) if pipe else None,
+                    "adapt_s": float(r["adapt_s"][i]) if pipe else None,
+                    "adapt_success": bool(r["adapt_success"][i]) if pipe else None,
+                    "fallback_ran": bool(r["fallback_ran"][i]) if pipe else None,
+                    "fallback_success": bool(r["fallback_success"][i]) if pipe else None,
+                    "total_s": float(r["total_s"][i]),
+                    "success": bool(r["success"][i]),
+                    "path_length": float(r["path_length"][i]),
+                    f"path_ratio_vs_{reference}": float(ratio[i]),
+                }
+            )
+    return rows
+
+
+def speedup_interval(
+    t, t_ref, *, level: float = 0.9, n_boot: int = 2000, seed: int = 0
+) -> tuple[float, float]:
+    """Paired bootstrap interval over problems of the speedup mean(t_ref) / mean(t).
+
+    Problems are resampled with replacement (the same draw for both methods, so a hard
+    problem stays hard for both); returns the (1 - level) / 2 and (1 + level) / 2 quantiles
+    of the resampled ratio of means.  Deterministic for a given ``seed``.
+    """
+    t = np.asarray(t, dtype=np.float64)
+    t_ref = np.asarray(t_ref, dtype=np.float64)
+    if t.ndim != 1 or t.shape != t_ref.shape or t.size == 0:
+        raise ValueError(
+            f"t and t_ref must be equal-length 1-d arrays, got {t.shape}, {t_ref.shape}"
+        )
+    if not 0 < level < 1:
+        raise ValueError(f"level must be in (0, 1), got {level}")
+    idx = np.random.default_rng(seed).integers(0, t.size, size=(int(n_boot), t.size))
+    ratio = t_ref[idx].mean(axis=1) / t[idx].mean(axis=1)
+    lo, hi = np.quantile(ratio, [(1 - level) / 2, (1 + level) / 2])
+    return float(lo), float(hi)
+
+
+def online_summary(
+    runs: dict[str, dict[str, np.ndarray]],
+    *,
+    nominal_adapt_s: float,
+    nominal_plan_s: float,
+    reference: str = "prmstar",
+    fast_reference: str = "rrtconnect",
+    level: float = 0.9,
+    n_boot: int = 2000,
+    seed: int = 0,
+) -> list[dict]:
+    """The rows of :func:`summarize`, over all problems and over the problems the
+    reference (PRM*) solved, with the speedup's bootstrap interval, the speedup over
+    ``fast_reference`` and the paper's formula beside the measurement.
+
+    Column ``problems``: ``"all"`` or ``"prmstar_solved"`` (absent when PRM* solved none).
+    Added to :func:`summarize`'s columns: ``speedup_vs_<ref>_lo`` / ``_hi`` (paired bootstrap,
+    :func:`speedup_interval`), ``speedup_vs_<fast_reference>`` (with ``_lo`` / ``_hi``), and
+    for the select-adapt-fallback runs (NaN for the planners): ``select_median_s``,
+    ``adapt_median_s`` and the formula of :func:`primsel.motion.report.speedup_rows` with
+    f = the measured fallback rate: ``formula_nominal_s`` / ``formula_nominal_speedup``
+    (the paper's (1 - f) t_adapt + f t_plan with the nominal times), and
+    ``formula_adapt_s`` (measured mean selection + adaptation time), ``formula_plan_s``
+    (measured mean time of the reference), ``formula_measured_s`` = ``formula_adapt_s``
+    + f ``formula_plan_s`` and ``formula_measured_speedup`` = ``formula_plan_s`` /
+    ``formula_measured_s``, to set beside the measured ``mean_s`` and speedup.
+    """
+    from primsel.motion.report import speedup_rows
+
+    _same_problems(runs, reference)
+    ref = runs[reference]
+    fast = runs.get(fast_reference)
+    n = ref["total_s"].shape[0]
+    masks = {"all": np.ones(n, dtype=bool)}
+    if ref["success"].any():
+        masks["prmstar_solved"] = np.asarray(ref["success"], dtype=bool)
+    out = []
+    for label, keep in masks.items():
+        rows = summarize(runs, reference, subset=keep)
+        t_ref = ref["total_s"][keep]
+        t_plan = float(t_ref.mean())
+        for row, (name, r) in zip(rows, runs.items(), strict=True):
+            t = r["total_s"][keep]
+            row = {"problems": label, **row}
+            lo, hi = speedup_interval(t, t_ref, level=level, n_boot=n_boot, seed=seed)
+            row[f"speedup_vs_{reference}_lo"], row[f"speedup_vs_{reference}_hi"] = lo, hi
+            if fast is not None:
+                t_fast = fast["total_s"][keep]
+                lo, hi = speedup_interval(t, t_fast, level=level, n_boot=n_boot, seed=seed)
+                row[f"speedup_vs_{fast_reference}"] = float(t_fast.mean() / t.mean())
+                row[f"speedup_vs_{fast_reference}_lo"] = lo
+                row[f"speedup_vs_{fast_reference}_hi"] = hi
+            formula = dict.fromkeys(
+                [
+                    "select_median_s",
+                    "adapt_median_s",
+                    "formula_nominal_s",
+                    "formula_nominal_speedup",
+                    "formula_adapt_s",
+                    "formula_plan_s",
+                    "formula_measured_s",
+                    "formula_measured_speedup",
+                ],
+                math.nan,
+            )
+            if _is_pipeline(r):
+                t_adapt = float((r["select_s"] + r["adapt_s"])[keep].mean())
+                f = row["fallback_rate"]
+                (sp,) = speedup_rows(
+                    [name], {name: f}, {name: t_adapt}, t_plan, nominal_adapt_s, nominal_plan_s
+                )
+                formula.update(
+                    select_median_s=float(np.median(r["select_s"][keep])),
+                    adapt_median_s=float(np.median(r["adapt_s"][keep])),
+                    formula_nominal_s=sp["expected_s_nominal"],
+                    formula_nominal_speedup=sp["speedup_nominal"],
+                    formula_adapt_s=sp["adapt_s_measured"],
+                    formula_plan_s=sp["plan_s_measured"],
+                    formula_measured_s=sp["expected_s_measured"],
+                    formula_measured_speedup=sp["speedup_measured"],
+                )
+            out.append({**row, **formula})
+    return out
+
+
+def _fmt_s(t: float) -> str:
+    """A time per problem: milliseconds below 10 ms, else seconds."""
+    if t != t:
+        return "n/a"
+    if t < 0.01:
+        return f"{t * 1e3:.2f} ms"
+    return f"{t:.3f} s"
+
+
+def _fmt_x(x: float, lo: float | None = None, hi: float | None = None) -> str:
+    """A speedup, with its interval when given."""
+    if x != x:
+        return "n/a"
+    if lo is None or hi is None:
+        return f"{x:.3g}x"
+    return f"{x:.3g}x [{lo:.3g}, {hi:.3g}]"
+
+
+def _speedup_cell(row: dict, reference: str) -> str:
+    if row["method"] == reference:
+        return "reference"
+    key = f"speedup_vs_{reference}"
+    return _fmt_x(row.get(key, math.nan), row.get(key + "_lo"), row.get(key + "_hi"))
+
+
+def online_markdown(
+    summary: list[dict],
+    *,
+    n_primitives: int,
+    seed: int,
+    plan_time_s: float,
+    rrtconnect_cap_s: float,
+    nominal_adapt_s: float,
+    nominal_plan_s: float,
+    learners: Sequence[str] = (),
+    level: float = 0.9,
+) -> str:
+    """The Markdown summary of :func:`online_summary`'s rows: the measurement over all
+    problems and over those PRM* solved, the best learner, and the paper's formula with
+    nominal and with measured times beside the measured mean."""
+    from primsel.tables import markdown_table
+
+    by_set: dict[str, list[dict]] = {}
+    for row in summary:
+        by_set.setdefault(row["problems"], []).append(row)
+    every = by_set["all"]
+    n = every[0]["n_problems"]
+    pct = f"{level * 100:.0f} %"
+    header = [
+        "Method",
+        "success",
+        "fallback rate",
+        "mean",
+        "median",
+        "p10",
+        "p90",
+        f"x PRM* {plan_time_s:g} s [{pct}]",
+        f"x RRTConnect [{pct}]",
+        "path / PRM* (median)",
+    ]
+
+    def measured(rows):
+        return markdown_table(
+            header,
+            [
+                [
+                    method_label(r["method"]),
+                    f"{r['success_rate']:.2f}",
+                    f"{r['fallback_rate']:.2f}" if r["method"] not in PLANNERS else "-",
+                    _fmt_s(r["mean_s"]),
+                    _fmt_s(r["median_s"]),
+                    _fmt_s(r["p10_s"]),
+                    _fmt_s(r["p90_s"]),
+                    _speedup_cell(r, "prmstar"),
+                    _speedup_cell(r, "rrtconnect"),
+                    f"{r['path_ratio_median']:.2f}"
+                    if r["path_ratio_median"] == r["path_ratio_median"]
+                    else "n/a",
+                ]
+                for r in rows
+            ],
+        )
+
+    text = [
+        "## The measured online pipeline (not from the paper)\n",
+        f"The first {n} test problems of motion seed {seed}, library of {n_primitives} "
+        "primitives. Each selector picks one primitive (one query), it is adapted once "
+        f"(the study's round budget), and on failure PRM* plans from scratch for "
+        f"{plan_time_s:g} s. Beside it, from scratch on the same problems: PRM* for "
+        f"{plan_time_s:g} s (the paper's baseline) and RRTConnect to its first solution "
+        f"(capped at {rrtconnect_cap_s:g} s). Times are wall clock per problem on this "
+        "machine (a measurement: reruns differ). Speedup: ratio of mean times, in brackets "
+        f"a {pct} paired bootstrap interval over problems. Path / PRM*: median over the "
+        "problems both solved of the path length over PRM*'s.\n",
+        f"### All {n} problems\n",
+        measured(every),
+    ]
+    best = [r for r in every if r["method"] in set(learners)]
+    if best:
+        b = max(best, key=lambda r: r["speedup_vs_prmstar"])
+        text.append(
+            f"Best learner by mean time: {method_label(b['method'])}, "
+            f"{_speedup_cell(b, 'prmstar')} over PRM* and "
+            f"{_speedup_cell(b, 'rrtconnect')} over RRTConnect.\n"
+        )
+    solved = by_set.get("prmstar_solved")
+    if not solved:
+        text.append(f"PRM* solved none of the {n} problems.\n")
+    elif solved[0]["n_problems"] == n:
+        text.append(f"PRM* solved all {n} problems (so no separate table for those).\n")
+    else:
+        m = solved[0]["n_problems"]
+        text += [
+            f"### The {m} problems PRM* solved\n",
+            "On the problems PRM* did not solve, the planners from scratch and every "
+            f"fallback usually run to their limit (PRM* {plan_time_s:g} s, RRTConnect its "
+            f"{rrtconnect_cap_s:g} s cap), which can dominate a mean.\n",
+            measured(solved),
+        ]
+    pipe = [r for r in every if r["formula_nominal_s"] == r["formula_nominal_s"]]
+    if pipe:
+        text += [
+            "### The paper's formula beside the measurement (all problems)\n",
+            f"f = the measured fallback rate. Paper: T = (1 - f) {nominal_adapt_s:g} s + "
+            f"f {nominal_plan_s:g} s, speedup {nominal_plan_s:g} s / T (nominal times). "
+            "Same formula with measured times: T = t_sel+adapt + f t_PRM*, with the measured "
+            "mean selection + adaptation time per problem (a failed attempt is paid too, "
+            "hence no 1 - f) and the measured mean PRM* time, speedup t_PRM* / T. Measured: "
+            "the mean time per problem and the speedup of the table above.\n",
+            markdown_table(
+                [
+                    "Method",
+                    "f",
+                    "T paper formula",
+                    "speedup (formula)",
+                    "t_sel+adapt",
+                    "t_PRM*",
+                    "T formula, measured times",
+                    "speedup (formula, measured times)",
+                    "T measured",
+                    "speedup measured",
+                ],
+                [
+                    [
+                        method_label(r["method"]),
+                        f"{r['fallback_rate']:.2f}",
+                        _fmt_s(r["formula_nominal_s"]),
+                        _fmt_x(r["formula_nominal_speedup"]),
+                        _fmt_s(r["formula_adapt_s"]),
+                        _fmt_s(r["formula_plan_s"]),
+                        _fmt_s(r["formula_measured_s"]),
+                        _fmt_x(r["formula_measured_speedup"]),
+                        _fmt_s(r["mean_s"]),
+                        _fmt_x(r["speedup_vs_prmstar"]),
+                    ]
+                    for r in pipe
+                ],
+            ),
+        ]
+    return "\n".join(text)
+
+
 __all__ = [
+    "METHOD_LABELS",
     "PLANNERS",
+    "SUMMARY_SETS",
     "make_select_fn",
+    "method_label",
+    "online_markdown",
+    "online_rows",
+    "online_summary",
     "plan_rrtconnect",
     "plan_seed",
     "run_online",
     "run_planner_baseline",
+    "speedup_interval",
     "summarize",
 ]

@@ -228,6 +228,32 @@ def build_library(
     return library, summary, timing
 
 
+#: Per-primitive arrays of a library file (``library.npz`` / ``pool.npz``), first axis.
+LIBRARY_ROW_KEYS = (
+    "candidate_ids",
+    "X",
+    "problem_centres",
+    "problem_radii",
+    "problem_counts",
+    "problem_n_rejected",
+)
+
+
+def library_prefix(library: dict, n: int) -> dict:
+    """The first ``n`` primitives of a library file (the pool's prefix is a smaller library).
+
+    Padded obstacle arrays keep their width; the packed paths are re-cut at ``n``.
+    """
+    k = int(np.asarray(library["X"]).shape[0])
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 1 <= n <= k:
+        raise ValueError(f"a prefix of a {k}-primitive library needs 1 <= n <= {k}, got {n!r}")
+    out = {key: np.asarray(library[key])[:n].copy() for key in LIBRARY_ROW_KEYS}
+    offsets = np.asarray(library["path_offsets"])[: n + 1].copy()
+    out["path_offsets"] = offsets
+    out["path_points"] = np.asarray(library["path_points"])[: offsets[-1]].copy()
+    return out
+
+
 def library_problems(library: dict) -> list[Problem]:
     return unpack_problems(
         library["problem_centres"],
@@ -260,6 +286,31 @@ def cost_pairs(split: str, seed: int, n_problems: int, n_library: int, edges_per
         ]
     )
     return np.repeat(np.arange(n_problems), m), prim
+
+
+def scaling_cost_pairs(
+    kind: str,
+    seed: int,
+    n_problems: int,
+    size: int,
+    base_size: int,
+    edges_per_problem: int,
+):
+    """Pairs a size-``size`` library needs beyond the main study's (library scaling).
+
+    ``kind="train"``: the training edges of a size-s library, drawn exactly as the main
+    study's (:func:`cost_pairs` with ``n_library = size``), so size ``base_size`` would
+    reproduce the main study's pairs.  ``kind="test"``: every test problem paired with the
+    primitives ``base_size .. size-1`` (the main study already has the first
+    ``base_size`` columns).  Pair costs depend only on (seed, split, problem, primitive,
+    trial), so a pair has the same cost whichever job computes it.
+    """
+    if kind == "train":
+        return cost_pairs("train", seed, n_problems, size, edges_per_problem)
+    if kind != "test":
+        raise ValueError(f"kind must be 'train' or 'test', got {kind!r}")
+    extra = np.arange(base_size, max(size, base_size))
+    return np.repeat(np.arange(n_problems), extra.size), np.tile(extra, n_problems)
 
 
 def cost_shard(
@@ -329,3 +380,83 @@ def assemble_cost_matrix(shards: Sequence[dict], n_problems: int, n_library: int
         raise ValueError("a (problem, primitive) pair appears in more than one cost shard")
     out["colliding"] = colliding
     return out
+
+
+def assemble_data(
+    problems_arrays: dict,
+    library: dict,
+    train_shards: Sequence[dict],
+    test_shards: Sequence[dict],
+) -> tuple[dict, dict]:
+    """The study's ``data.npz`` arrays and a per-split cost summary.
+
+    ``library``: the library file (its K primitives are the columns); shards may hold pairs
+    with primitives beyond K (a larger library's), which are left out.  The test costs must
+    be complete (every test problem x every primitive).
+    """
+    k = int(np.asarray(library["X"]).shape[0])
+    out = {
+        "primitives": library["X"],
+        "primitive_candidate_ids": library["candidate_ids"],
+        # ragged paths, packed: path j is primitive_path_points[offsets[j]:offsets[j + 1]]
+        "primitive_path_points": library["path_points"],
+        "primitive_path_offsets": library["path_offsets"],
+        "grid": problems_arrays["grid"],
+    }
+    for key in ("centres", "radii", "counts"):
+        out[f"primitive_{key}"] = library[f"problem_{key}"]
+    summary = {}
+    for split, shards in (("train", train_shards), ("test", test_shards)):
+        n = problems_arrays[f"{split}_X"].shape[0]
+        inside = [_pairs_below(s, k) for s in shards]
+        m = assemble_cost_matrix(inside, n, k)
+        out[f"{split}_X"] = problems_arrays[f"{split}_X"]
+        out[f"{split}_cost"] = m["cost"]
+        out[f"{split}_mean_checks"] = m["mean_checks"]
+        out[f"{split}_colliding"] = m["colliding"]
+        for key in ("centres", "radii", "counts"):
+            out[f"{split}_{key}"] = problems_arrays[f"{split}_{key}"]
+        known = ~np.isnan(m["cost"])
+        if split == "test" and not known.all():
+            raise ValueError(
+                f"test costs must be complete: {int((~known).sum())} of {known.size} "
+                "(problem, primitive) pairs are missing from the test shards"
+            )
+        costs = m["cost"][known]
+        best = np.nanmin(np.where(known, m["cost"], np.inf), axis=1)
+        summary[split] = {
+            "n_problems": int(n),
+            "n_pairs": int(known.sum()),
+            "colliding_fraction": float(m["colliding"][known].mean()),
+            "mean_rate": float(costs.mean()),
+            "fraction_rate_0": float(np.mean(costs == 0)),
+            "fraction_rate_1": float(np.mean(costs == 1)),
+            "fraction_graded": float(np.mean((costs > 0) & (costs < 1))),
+            "problems_with_a_free_primitive": int(np.sum(best == 0)),
+            "problems_no_primitive_adapts": int(np.sum(best == 1)),
+            "problems_without_edges": int(np.sum(~known.any(axis=1))),
+        }
+    return out, summary
+
+
+def _pairs_below(shard: dict, k: int) -> dict:
+    """The pairs of a cost shard whose primitive index is below ``k``."""
+    keep = np.asarray(shard["pair_primitive"]) < k
+    if keep.all():
+        return shard
+    return {key: np.asarray(v)[keep] for key, v in shard.items()}
+
+
+def cost_timing_summary(timings: Sequence[dict]) -> dict:
+    """Totals of the cost shards' timing records (wall times: not reproducible)."""
+    trials = int(sum(t["trials"] for t in timings))
+    checks = int(sum(t["checks"] for t in timings))
+    trial_seconds = float(sum(t["trial_seconds"] for t in timings))
+    return {
+        "cost_seconds_total": float(sum(t["seconds"] for t in timings)),
+        "trials": trials,
+        "checks": checks,
+        "trial_seconds": trial_seconds,
+        "seconds_per_check": trial_seconds / checks if checks else math.nan,
+        "trials_per_second": trials / trial_seconds if trial_seconds else math.nan,
+    }

@@ -1,0 +1,126 @@
+# Stage: the measured online pipeline of the motion study (issue 4.4, not from the paper).
+# On the first n_problems test problems of the first motion seed, every learner and every
+# collision-count baseline of motion.online.baselines runs select -> adapt once -> PRM*
+# fallback; PRM* and RRTConnect plan the same problems from scratch. One job per method.
+# Every output holds wall times: not byte-reproducible.
+
+ONLINE = MOTION["online"]
+ONLINE_SEED = MOTION_SEEDS[0]
+ONLINE_DATA = f"results/motion/seed{ONLINE_SEED}/data.npz"
+ONLINE_RUN = "results/motion/online/{method}_online.npz"
+# method -> kind, in table order: learners, collision-count baselines, planners
+ONLINE_KIND = {
+    **{m: "learner" for m in LEARNERS},
+    **{m: "baseline" for m in ONLINE["baselines"]},
+    "prmstar": "planner",
+    "rrtconnect": "planner",
+}
+ONLINE_METHODS = list(ONLINE_KIND)
+# the saved model, for a learner only
+ONLINE_MODEL = {
+    m: (
+        {"model": f"results/motion/seed{ONLINE_SEED}/{m}/model.npz"}
+        if kind == "learner"
+        else {}
+    )
+    for m, kind in ONLINE_KIND.items()
+}
+ONLINE_CODE = {
+    m: (
+        learner_code(m, extra=(*MOTION_CODE, "motion/online", "baselines"))
+        if kind == "learner"
+        else pkg(
+            *MOTION_CODE,
+            "motion/online",
+            *(["baselines"] if kind == "baseline" else []),
+        )
+    )
+    for m, kind in ONLINE_KIND.items()
+}
+ONLINE_ADAPT = {
+    k: v for k, v in MOTION["adapt"].items() if k not in ("shards", "n_trials")
+}
+
+
+rule motion_online_run:
+    input:
+        unpack(lambda wc: ONLINE_MODEL[wc.method]),
+        data=ONLINE_DATA,
+        code=lambda wc: ONLINE_CODE[wc.method],
+    output:
+        run=ONLINE_RUN,
+    log:
+        "results/logs/motion/online/{method}.log",
+    benchmark:
+        "results/benchmarks/motion/online/{method}.tsv"
+    wildcard_constraints:
+        method="|".join(ONLINE_METHODS),
+    conda:
+        ENV_FILE
+    threads: 1
+    params:
+        kind=lambda wc: ONLINE_KIND[wc.method],
+        seed=ONLINE_SEED,
+        n_problems=ONLINE["n_problems"],
+        # selectors: the PRM* fallback's budget; prmstar: its time; rrtconnect: its cap
+        plan_time_s=lambda wc: ONLINE[
+            "rrtconnect_cap_s" if wc.method == "rrtconnect" else "plan_time_s"
+        ],
+        arm=MOTION["arm"],
+        # the adaptation matters to the selectors only; planners check at its resolution
+        adapt=lambda wc: None if ONLINE_KIND[wc.method] == "planner" else ONLINE_ADAPT,
+        resolution=MOTION["adapt"]["resolution"],
+        baseline=lambda wc: (
+            MOTION["baselines"][wc.method]
+            if ONLINE_KIND[wc.method] == "baseline"
+            else None
+        ),
+        log_every=10,
+    script:
+        "../scripts/motion_online_run.py"
+
+
+rule motion_online_table:
+    input:
+        data=ONLINE_DATA,
+        runs=expand(ONLINE_RUN, method=ONLINE_METHODS),
+        code=pkg(
+            "motion/online", "motion/online_plots", "motion/report", "plots", "tables"
+        ),
+    output:
+        csv="results/tables/online.csv",
+        summary="results/tables/online_summary.csv",
+        md="results/tables/online.md",
+        png=report(
+            "results/figures/online.png",
+            caption="../report/online.rst",
+            category="Motion study",
+        ),
+        pdf="results/figures/online.pdf",
+    log:
+        "results/logs/tables/online.log",
+    benchmark:
+        "results/benchmarks/tables/online.tsv"
+    conda:
+        ENV_FILE
+    threads: 1
+    params:
+        methods=ONLINE_METHODS,
+        learners=LEARNERS,
+        seed=ONLINE_SEED,
+        plan_time_s=ONLINE["plan_time_s"],
+        rrtconnect_cap_s=ONLINE["rrtconnect_cap_s"],
+        nominal_adapt_s=MOTION["speedup"]["nominal_adapt_s"],
+        nominal_plan_s=MOTION["speedup"]["nominal_plan_s"],
+    script:
+        "../scripts/motion_online_table.py"
+
+
+# rule all takes these; a lambda, since functions beside rules trip `snakemake --lint`
+online_targets = lambda: [
+    "results/tables/online.csv",
+    "results/tables/online_summary.csv",
+    "results/tables/online.md",
+    "results/figures/online.png",
+    "results/figures/online.pdf",
+]
