@@ -36,6 +36,17 @@ def built(tmp_path_factory):
     return work
 
 
+def jobs_after(built, change):
+    """Jobs a dry run plans once ``change(cfg)`` edits a copy of the tiny config (restored)."""
+    cfg = copy.deepcopy(TINY)
+    change(cfg)
+    write_config(built, cfg)
+    try:
+        return planned_jobs(built)
+    finally:
+        write_config(built, TINY)
+
+
 def test_every_target_is_built_with_the_documented_layout(built):
     res = built / "results"
     for name in ("table1_synthetic", "table2_ablation"):
@@ -112,13 +123,10 @@ def test_second_run_has_nothing_to_do(built):
 
 
 def test_changing_one_learner_parameter_reruns_only_its_jobs(built):
-    cfg = copy.deepcopy(TINY)
-    cfg["learner_params"]["kissme_local"]["reg"] = 0.2
-    write_config(built, cfg)
-    try:
-        jobs = planned_jobs(built)
-    finally:
-        write_config(built, TINY)
+    def change(cfg):
+        cfg["learner_params"]["kissme_local"]["reg"] = 0.2
+
+    jobs = jobs_after(built, change)
     fits = sorted(w for r, w in jobs if r == "fit_learner")
     assert fits == [
         "dataset=basic, learner=kissme_local",
@@ -153,13 +161,10 @@ def test_changing_one_learner_parameter_reruns_only_its_jobs(built):
 
 
 def test_changing_eps_reruns_the_split_and_what_depends_on_it(built):
-    cfg = copy.deepcopy(TINY)
-    cfg["near_far"]["eps"] = 0.3
-    write_config(built, cfg)
-    try:
-        jobs = planned_jobs(built)
-    finally:
-        write_config(built, TINY)
+    def change(cfg):
+        cfg["near_far"]["eps"] = 0.3
+
+    jobs = jobs_after(built, change)
     rules = {r for r, _ in jobs}
     assert "synthetic_dataset" not in rules
     assert {"near_far_split", "fit_learner", "figure1"} <= rules
@@ -223,13 +228,11 @@ def test_sweep_table_and_adding_a_value_runs_only_its_cell(built):
     # Euclidean does not use the split: eps cannot change its loss
     e = table[table["learner"] == "euclidean"]["test_loss_mean"].to_numpy()
     assert e[0] == pytest.approx(e[1])
-    cfg = copy.deepcopy(TINY)
-    cfg["sweeps"]["eps"]["values"].append(0.5)
-    write_config(built, cfg)
-    try:
-        jobs = planned_jobs(built)
-    finally:
-        write_config(built, TINY)
+
+    def change(cfg):
+        cfg["sweeps"]["eps"]["values"].append(0.5)
+
+    jobs = jobs_after(built, change)
     assert jobs == sorted(
         [("sweep_cell", "sweep=eps, cell=eps~0.5"), ("sweep_table", "sweep=eps"), ("all", "")]
     )
@@ -451,16 +454,13 @@ def test_scaling_table_recomputed_from_the_saved_arrays(built):
 
 
 def test_adding_a_library_size_runs_only_its_jobs(built):
-    cfg = copy.deepcopy(TINY)
-    cfg["motion"]["scaling"]["sizes"].append(4)  # below the largest: no new test columns
-    write_config(built, cfg)
-    try:
-        jobs = planned_jobs(built)
-    finally:
-        write_config(built, TINY)
+    def change(cfg):
+        cfg["motion"]["scaling"]["sizes"].append(4)  # below the largest: no new test columns
+
+    jobs = jobs_after(built, change)
     shards = TINY["motion"]["adapt"]["shards"]
     expected = [
-        *[("scaling_costs_shard", f"kind=train, size=4, shard={s}") for s in range(shards)],
+        *[("scaling_costs_shard", f"split=train, size=4, shard={s}") for s in range(shards)],
         ("scaling_data", "size=4"),
         ("scaling_near_far_split", "size=4"),
         *[("scaling_fit_learner", f"size=4, learner={name}") for name in TINY["learners"]],
@@ -495,13 +495,10 @@ def test_motion_sweep_at_the_study_budget_reproduces_its_costs(built):
 
 
 def test_adding_a_motion_sweep_value_runs_only_its_cell(built):
-    cfg = copy.deepcopy(TINY)
-    cfg["motion_sweeps"]["adapt_budget"]["values"].append(20)
-    write_config(built, cfg)
-    try:
-        jobs = planned_jobs(built)
-    finally:
-        write_config(built, TINY)
+    def change(cfg):
+        cfg["motion_sweeps"]["adapt_budget"]["values"].append(20)
+
+    jobs = jobs_after(built, change)
     assert jobs == sorted(
         [
             ("motion_sweep_data", "msweep=adapt_budget, cell=max_rounds~20"),

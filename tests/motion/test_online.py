@@ -319,24 +319,6 @@ def test_online_markdown_and_figure(tmp_path):
 
     runs = _fake_runs()
     rows = online_summary(runs, nominal_adapt_s=0.1, nominal_plan_s=1.0, n_boot=200)
-    md = online_markdown(
-        rows,
-        n_primitives=2,
-        seed=0,
-        plan_time_s=1.0,
-        rrtconnect_cap_s=10.0,
-        nominal_adapt_s=0.1,
-        nominal_plan_s=1.0,
-        learners=["learned"],
-    )
-    assert "### All 4 problems" in md and "### The 3 problems PRM* solved" in md
-    assert "Best learner by mean time: learned" in md
-    assert "T = (1 - f) 0.1 s + f 1 s" in md
-    table = [line for line in md.splitlines() if line.startswith("| learned |")]
-    assert len(table) == 3  # all problems, PRM*-solved, formula
-    assert "| 0.50 | 0.550 s | 1.82x |" in table[2]
-    assert "| PRM* from scratch | 0.75 | - | 1.000 s |" in md
-    easy = {name: {**r, "success": np.ones(4, dtype=bool)} for name, r in runs.items()}
     kw = dict(
         n_primitives=2,
         seed=0,
@@ -345,6 +327,15 @@ def test_online_markdown_and_figure(tmp_path):
         nominal_adapt_s=0.1,
         nominal_plan_s=1.0,
     )
+    md = online_markdown(rows, **kw, learners=["learned"])
+    assert "### All 4 problems" in md and "### The 3 problems PRM* solved" in md
+    assert "Best learner by mean time: learned" in md
+    assert "T = (1 - f) 0.1 s + f 1 s" in md
+    table = [line for line in md.splitlines() if line.startswith("| learned |")]
+    assert len(table) == 3  # all problems, PRM*-solved, formula
+    assert "| 0.50 | 0.550 s | 1.82x |" in table[2]
+    assert "| PRM* from scratch | 0.75 | - | 1.000 s |" in md
+    easy = {name: {**r, "success": np.ones(4, dtype=bool)} for name, r in runs.items()}
     md_easy = online_markdown(online_summary(easy, nominal_adapt_s=0.1, nominal_plan_s=1.0), **kw)
     assert "PRM* solved all 4 problems" in md_easy and "problems PRM* solved\n" not in md_easy
     np.testing.assert_array_equal(

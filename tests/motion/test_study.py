@@ -12,7 +12,6 @@ from primsel.motion.study import (
     cost_pairs,
     cost_shard,
     library_prefix,
-    scaling_cost_pairs,
 )
 
 
@@ -43,18 +42,20 @@ def test_library_prefix_cuts_rows_and_packed_paths(tiny_library):
 
 def test_scaling_pairs_reproduce_the_main_edges_and_add_only_new_test_columns():
     main = cost_pairs("train", 3, 6, 10, 4)
-    again = scaling_cost_pairs("train", 3, 6, 10, 10, 4)
+    again = cost_pairs("train", 3, 6, 10, 4, first_test_primitive=10)
     for a, b in zip(main, again, strict=True):
         np.testing.assert_array_equal(a, b)
-    prob, prim = scaling_cost_pairs("train", 3, 6, 25, 10, 4)
+    prob, prim = cost_pairs("train", 3, 6, 25, 4)
     assert prim.max() < 25 and np.bincount(prob).tolist() == [4] * 6
-    prob, prim = scaling_cost_pairs("test", 3, 5, 14, 10, 4)
+    prob, prim = cost_pairs("test", 3, 5, 14, 4, first_test_primitive=10)
     assert sorted(set(zip(prob.tolist(), prim.tolist(), strict=True))) == [
         (i, j) for i in range(5) for j in range(10, 14)
     ]
-    assert scaling_cost_pairs("test", 3, 5, 8, 10, 4)[0].size == 0  # smaller: nothing new
-    with pytest.raises(ValueError, match="kind"):
-        scaling_cost_pairs("valid", 3, 5, 8, 10, 4)
+    assert cost_pairs("test", 3, 5, 8, 4, first_test_primitive=10)[0].size == 0  # nothing new
+    full = cost_pairs("test", 3, 2, 3, 4)
+    assert full[0].tolist() == [0, 0, 0, 1, 1, 1] and full[1].tolist() == [0, 1, 2] * 2
+    with pytest.raises(ValueError, match="split"):
+        cost_pairs("valid", 3, 5, 8, 4)
 
 
 def test_a_pairs_cost_does_not_depend_on_which_shard_computes_it(tiny_library, arm):

@@ -242,9 +242,9 @@ SCALE_CELL = f"{SCALE_DIR}/size~{{size}}"
 MAIN_LIBRARY = MOTION["pools"]["library"]
 
 
-def scaling_cost_files(kind, size, suffix):
+def scaling_cost_files(split, size, suffix):
     shards = range(MOTION["adapt"]["shards"])
-    return [f"{SCALE_DIR}/costs/{kind}_size{size}_shard{s}{suffix}" for s in shards]
+    return [f"{SCALE_DIR}/costs/{split}_size{size}_shard{s}{suffix}" for s in shards]
 
 
 def scaling_shards(wildcards, suffix):

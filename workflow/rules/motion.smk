@@ -105,6 +105,9 @@ rule motion_costs_shard:
         n_trials=MOTION["adapt"]["n_trials"],
         n_shards=MOTION["adapt"]["shards"],
         edges_per_problem=MOTION["edges_per_problem"],
+        seed=lambda wc: int(wc.seed),
+        n_library=MOTION["pools"]["library"],
+        first_test_primitive=0,
     script:
         "../scripts/motion_costs.py"
 

@@ -8,17 +8,17 @@
 rule scaling_costs_shard:
     input:
         problems=f"{SCALE_SRC}/problems.npz",
-        pool=f"{SCALE_SRC}/pool.npz",
+        library=f"{SCALE_SRC}/pool.npz",
         code=pkg(*MOTION_CODE),
     output:
-        costs=f"{SCALE_DIR}/costs/{{kind}}_size{{size}}_shard{{shard}}.npz",
-        timing=f"{SCALE_DIR}/costs/{{kind}}_size{{size}}_shard{{shard}}_timing.json",
+        costs=f"{SCALE_DIR}/costs/{{split}}_size{{size}}_shard{{shard}}.npz",
+        timing=f"{SCALE_DIR}/costs/{{split}}_size{{size}}_shard{{shard}}_timing.json",
     log:
-        "results/logs/sweeps/library_size/costs_{kind}_size{size}_shard{shard}.log",
+        "results/logs/sweeps/library_size/costs_{split}_size{size}_shard{shard}.log",
     benchmark:
-        "results/benchmarks/sweeps/library_size/costs_{kind}_size{size}_shard{shard}.tsv"
+        "results/benchmarks/sweeps/library_size/costs_{split}_size{size}_shard{shard}.tsv"
     wildcard_constraints:
-        kind="train|test",
+        split="train|test",
         size=r"\d+",
         shard=r"\d+",
     conda:
@@ -33,9 +33,11 @@ rule scaling_costs_shard:
         n_trials=MOTION["adapt"]["n_trials"],
         n_shards=MOTION["adapt"]["shards"],
         edges_per_problem=MOTION["edges_per_problem"],
-        base_size=MAIN_LIBRARY,
+        n_library=lambda wc: int(wc.size),
+        # the main study has the first columns of every test problem already
+        first_test_primitive=MAIN_LIBRARY,
     script:
-        "../scripts/scaling_costs.py"
+        "../scripts/motion_costs.py"
 
 
 rule scaling_data:

@@ -1,4 +1,8 @@
-"""Adaptation failure rates (cost) of one shard of (primitive, problem) pairs."""
+"""Adaptation failure rates (cost) of one shard of (primitive, problem) pairs.
+
+Serves the main study (the library's pairs) and the library-size scaling (a size's
+training edges, and the test columns beyond the main library) through ``params``.
+"""
 
 import numpy as np
 
@@ -18,21 +22,23 @@ log = setup_logging(snakemake.log[0])
 limit_threads(snakemake.threads)
 
 p = snakemake.params
-split, seed, shard = (
-    snakemake.wildcards.split,
-    int(snakemake.wildcards.seed),
-    int(snakemake.wildcards.shard),
-)
+split, shard = snakemake.wildcards.split, int(snakemake.wildcards.shard)
 library = load_npz(snakemake.input.library)
 paths = unpack_paths(library["path_points"], library["path_offsets"])
+if p.n_library > len(paths):
+    raise ValueError(f"library size {p.n_library} exceeds the {len(paths)} planned primitives")
+paths = paths[: p.n_library]
 problems = pool_problems(load_npz(snakemake.input.problems), split)
-prob, prim = cost_pairs(split, seed, len(problems), len(paths), p.edges_per_problem)
+prob, prim = cost_pairs(
+    split, p.seed, len(problems), p.n_library, p.edges_per_problem, p.first_test_primitive
+)
 mine = shard_ranges(len(problems), p.n_shards)[shard]
 keep = (prob >= mine.start) & (prob < mine.stop)
 log.info(
-    "%s shard %d: problems %d..%d, %d pairs x %d trials",
+    "%s shard %d of a %d-primitive library: problems %d..%d, %d pairs x %d trials",
     split,
     shard,
+    p.n_library,
     mine.start,
     mine.stop - 1,
     int(keep.sum()),
@@ -44,7 +50,7 @@ arrays, timing = cost_shard(
     prob[keep],
     prim[keep],
     split=split,
-    seed=seed,
+    seed=p.seed,
     n_trials=p.n_trials,
     params=make_adapt_params(p.adapt),
     arm=make_arm(p.arm),

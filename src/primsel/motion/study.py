@@ -266,16 +266,26 @@ def library_problems(library: dict) -> list[Problem]:
 # --------------------------------------------------------------------------- costs
 
 
-def cost_pairs(split: str, seed: int, n_problems: int, n_library: int, edges_per_problem: int):
+def cost_pairs(
+    split: str,
+    seed: int,
+    n_problems: int,
+    n_library: int,
+    edges_per_problem: int,
+    first_test_primitive: int = 0,
+):
     """(problem ids, primitive ids) of a split's pairs, problem-major.
 
-    Training problems each get ``edges_per_problem`` distinct primitives drawn from
-    (seed, "motion-edges", problem id); test problems are paired with every primitive.
+    Training problems each get ``edges_per_problem`` distinct primitives of the first
+    ``n_library``, drawn from (seed, "motion-edges", problem id); test problems are paired
+    with the primitives ``first_test_primitive .. n_library - 1`` (0: all of them; the
+    library-size scaling computes only the columns beyond the main library).  Pair costs
+    depend only on (seed, split, problem, primitive, trial), so a pair has the same cost
+    whichever job computes it.
     """
     if split == "test":
-        prob = np.repeat(np.arange(n_problems), n_library)
-        prim = np.tile(np.arange(n_library), n_problems)
-        return prob, prim
+        cols = np.arange(first_test_primitive, max(n_library, first_test_primitive))
+        return np.repeat(np.arange(n_problems), cols.size), np.tile(cols, n_problems)
     if split != "train":
         raise ValueError(f"split must be 'train' or 'test', got {split!r}")
     m = min(edges_per_problem, n_library)
@@ -286,31 +296,6 @@ def cost_pairs(split: str, seed: int, n_problems: int, n_library: int, edges_per
         ]
     )
     return np.repeat(np.arange(n_problems), m), prim
-
-
-def scaling_cost_pairs(
-    kind: str,
-    seed: int,
-    n_problems: int,
-    size: int,
-    base_size: int,
-    edges_per_problem: int,
-):
-    """Pairs a size-``size`` library needs beyond the main study's (library scaling).
-
-    ``kind="train"``: the training edges of a size-s library, drawn exactly as the main
-    study's (:func:`cost_pairs` with ``n_library = size``), so size ``base_size`` would
-    reproduce the main study's pairs.  ``kind="test"``: every test problem paired with the
-    primitives ``base_size .. size-1`` (the main study already has the first
-    ``base_size`` columns).  Pair costs depend only on (seed, split, problem, primitive,
-    trial), so a pair has the same cost whichever job computes it.
-    """
-    if kind == "train":
-        return cost_pairs("train", seed, n_problems, size, edges_per_problem)
-    if kind != "test":
-        raise ValueError(f"kind must be 'train' or 'test', got {kind!r}")
-    extra = np.arange(base_size, max(size, base_size))
-    return np.repeat(np.arange(n_problems), extra.size), np.tile(extra, n_problems)
 
 
 def cost_shard(
