@@ -133,7 +133,7 @@ def test_killed_run_resumes_to_the_uninterrupted_outputs(tmp_path):
     run_snakemake(ref)
     incomplete = incomplete_outputs(work)
     after_kill = snapshot(work)
-    assert not (work / "results" / "tables" / "table1_synthetic.csv").exists(), "run finished"
+    assert set(snapshot(ref)) - set(after_kill), "the killed run had finished"
     # No half-written file under a final name: every result file the kill left behind is
     # already the final one, byte for byte (timings aside), even the outputs of a killed job
     # that Snakemake marks incomplete.

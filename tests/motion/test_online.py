@@ -61,9 +61,9 @@ def test_online_pipeline_exercises_the_fallback(hand_case, arm):
         None,
         paths,
         arm,
-        plan_time_s=0.2,
         seed=3,
         return_paths=True,
+        fallback_vertices=400,  # a fixed roadmap: the outcome does not depend on machine speed
     )
     np.testing.assert_array_equal(out["problem_id"], [10, 11, 12])
     np.testing.assert_array_equal(out["adapt_success"], [True, False, False])
@@ -71,7 +71,7 @@ def test_online_pipeline_exercises_the_fallback(hand_case, arm):
     np.testing.assert_array_equal(out["fallback_success"], [False, True, False])
     np.testing.assert_array_equal(out["success"], [True, True, False])
     assert out["adapt_rounds"][0] == 0 and out["fallback_s"][0] == 0.0
-    assert out["fallback_s"][1] >= 0.15  # PRM* runs for its time limit
+    assert out["fallback_s"][1] > 0 and out["fallback_solve_s"][1] > 0
     np.testing.assert_allclose(out["total_s"], out["select_s"] + out["adapt_s"] + out["fallback_s"])
     assert np.isclose(out["path_length"][0], np.linalg.norm(arm.goal_q - arm.start_q))
     _check_paths(out, problems, arm)
@@ -90,7 +90,7 @@ def test_online_without_fallback_and_with_rrtconnect(hand_case, arm):
         paths,
         arm,
         fallback="rrtconnect",
-        plan_time_s=0.2,
+        plan_time_s=5.0,  # a cap: RRTConnect stops at its first solution
         return_paths=True,
     )
     np.testing.assert_array_equal(rrt["success"], [True, True, False])
@@ -102,10 +102,10 @@ def test_online_with_feature_and_collision_count_selectors(hand_case, arm):
     X = features(problems)
     P = features([Problem(np.array([[0.0, -0.9]]), np.array([0.1]))] * 2) + np.array([[0], [1]])
     sel = EuclideanSelector().fit(P, X, np.zeros((3, 2)))
-    feat = run_online(sel, problems, None, X, paths, arm, plan_time_s=0.1)
+    feat = run_online(sel, problems, None, X, paths, arm, fallback_vertices=400)
     np.testing.assert_array_equal(feat["selected"], sel.select(X))
     assert np.all(feat["select_s"] > 0)
-    scan = run_online(FullScanSelector(), problems, None, None, paths, arm, plan_time_s=0.1)
+    scan = run_online(FullScanSelector(), problems, None, None, paths, arm, fallback_vertices=400)
     np.testing.assert_array_equal(scan["selected"], [0, 0, 0])  # ties -> lowest index
     np.testing.assert_array_equal(scan["success"], [True, True, False])
 
@@ -140,12 +140,12 @@ def test_online_on_the_tiny_library(tiny_library, arm):
 
 def test_rrtconnect_returns_a_collision_free_path(arm):
     easy = Problem(np.array([[0.0, 0.8]]), np.array([0.15]))
-    r = plan_rrtconnect(easy, arm, seed=1, time_limit_s=1.0)
+    r = plan_rrtconnect(easy, arm, seed=1, time_limit_s=60.0)
     assert r.solved and r.verified
     assert path_is_free(r.path, 0.05, arm.lengths, easy.centres, easy.radii)
     np.testing.assert_array_equal(r.path[0], arm.start_q)
     np.testing.assert_array_equal(r.path[-1], arm.goal_q)
-    assert r.seconds < 0.5  # first solution, not the cap
+    assert r.seconds < 30.0  # stopped at its first solution, long before the 60 s cap
 
 
 def test_planner_baselines_and_summary(hand_case, arm):
@@ -180,6 +180,8 @@ def test_bad_inputs(hand_case, arm):
         run_online(lambda i: 0, [np.zeros(3)], None, None, paths, arm)
     with pytest.raises(ValueError, match="plan_time_s"):
         run_online(lambda i: 0, problems, None, None, paths, arm, plan_time_s=0)
+    with pytest.raises(ValueError, match="fallback_vertices"):
+        run_online(lambda i: 0, problems, None, None, paths, arm, fallback_vertices=2)
 
 
 # --------------------------------------------------------------------------- tables, figure

@@ -96,15 +96,22 @@ def plan_seed(seed: int, problem_id: int) -> int:
 
 
 def _run_planner(
-    name: str, problem: Problem, arm: Arm, seed: int, time_limit_s: float, resolution: float
+    name: str,
+    problem: Problem,
+    arm: Arm,
+    seed: int,
+    time_limit_s: float,
+    resolution: float,
+    n_vertices: int | None = None,
 ) -> PlanResult:
     if name == "prmstar":
         return plan(
             problem,
             arm,
             seed=seed,
-            termination="time",
+            termination="time" if n_vertices is None else "vertices",
             time_limit_s=time_limit_s,
+            n_vertices=n_vertices or 3,
             resolution=resolution,
         )
     if name == "rrtconnect":
@@ -258,6 +265,7 @@ def run_online(
     warmup: bool = True,
     return_paths: bool = False,
     progress: Callable[[int, dict], None] | None = None,
+    fallback_vertices: int | None = None,
 ) -> dict:
     """Run select -> adapt once -> (on failure) plan from scratch on every problem.
 
@@ -280,7 +288,16 @@ def run_online(
 
     ``progress(done, out)``, if given, is called after each problem (untimed) with the
     number of problems done and the arrays filled so far, e.g. to log.
+
+    ``fallback_vertices``: stop the PRM* fallback at this roadmap size instead of after
+    ``plan_time_s`` (repeatable whatever the machine's speed; the tests use it).
     """
+    if fallback_vertices is not None and (
+        isinstance(fallback_vertices, bool)
+        or not isinstance(fallback_vertices, (int, np.integer))
+        or fallback_vertices < 3
+    ):
+        raise ValueError(f"fallback_vertices must be an integer >= 3, got {fallback_vertices!r}")
     if not isinstance(adapt_params, AdaptParams):
         raise TypeError("adapt_params must be an AdaptParams")
     if not isinstance(arm, Arm):
@@ -355,7 +372,15 @@ def run_online(
             out["path_length"][i] = path_length(adapted)
             final[i] = adapted
         elif fallback is not None:
-            r = _run_planner(fallback, problem, arm, plan_seed(seed, ids[i]), plan_time_s, res)
+            r = _run_planner(
+                fallback,
+                problem,
+                arm,
+                plan_seed(seed, ids[i]),
+                plan_time_s,
+                res,
+                fallback_vertices if fallback == "prmstar" else None,
+            )
             out["fallback_s"][i] = time.perf_counter() - t2
             out["fallback_ran"][i] = True
             out["fallback_solve_s"][i] = r.seconds
