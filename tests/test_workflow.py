@@ -507,3 +507,39 @@ def test_adding_a_motion_sweep_value_runs_only_its_cell(built):
             ("all", ""),
         ]
     )
+
+
+# --------------------------------------------------------------------------- online pipeline
+
+
+def test_online_pipeline_runs_with_its_fallback_and_the_summary_matches_the_runs(built):
+    res = built / "results"
+    n = TINY["motion"]["online"]["n_problems"]
+    selectors = [*TINY["learners"], *TINY["motion"]["online"]["baselines"]]
+    rows = pd.read_csv(res / "tables" / "online.csv")
+    assert set(rows["method"]) == {*selectors, "prmstar", "rrtconnect"}
+    assert (rows.groupby("method").size() == n).all()
+    flags = ["adapt_success", "fallback_ran", "fallback_success", "success"]
+    sel = rows[rows["method"].isin(selectors)]
+    assert set(sel[flags].stack().unique()) <= {True, False}  # planners leave them empty
+    sel = sel.astype({name: bool for name in flags})
+    # a failed adaptation, and only that, is planned from scratch
+    assert (sel["fallback_ran"] == ~sel["adapt_success"]).all()
+    assert sel["fallback_ran"].sum() > 0, "the tiny study must exercise the PRM* fallback"
+    assert (sel["success"] == (sel["adapt_success"] | sel["fallback_success"])).all()
+    # a selected path that is collision-free in the problem needs no adaptation: it succeeds
+    with np.load(res / "motion" / "seed0" / "data.npz") as z:
+        colliding = z["test_colliding"]
+    hit = colliding[sel["problem_id"].to_numpy(int), sel["selected"].to_numpy(int)]
+    assert sel["adapt_success"].to_numpy()[~hit].all()
+    assert not sel["adapt_success"].to_numpy()[hit].all()  # some adaptations fail
+    summary = pd.read_csv(res / "tables" / "online_summary.csv")
+    summary = summary[summary["problems"] == "all"].set_index("method")
+    prm = np.load(res / "motion" / "online" / "prmstar_online.npz")["total_s"]
+    for method in ("lmnn_local", "fullscan"):
+        run = np.load(res / "motion" / "online" / f"{method}_online.npz")
+        assert run["total_s"].shape == (n,)
+        assert summary.at[method, "speedup_vs_prmstar"] == pytest.approx(
+            prm.mean() / run["total_s"].mean()
+        )
+        assert summary.at[method, "fallback_rate"] == pytest.approx(run["fallback_ran"].mean())

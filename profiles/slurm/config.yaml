@@ -27,6 +27,18 @@ set-resources:
     mem_mb: 4000
   motion_fit_learner:
     mem_mb: 4000
+  scaling_costs_shard:
+    mem_mb: 3000
+    runtime: 30          # the test columns beyond the main library: ~6,250 pairs per shard
+  scaling_fit_learner:
+    mem_mb: 6000         # local metrics at 200 primitives: 200 (100 x 100) matrices + gradients
+    runtime: 20
+  motion_sweep_data:
+    cpus_per_task: 2
+    mem_mb: 3000
+    runtime: 30
+  motion_online_run:
+    runtime: 20          # PRM* fallbacks at 1 s each; the PRM* baseline ~100 s
 # The many small jobs (one per dataset and learner, tables, figures) run together in a few
 # allocations instead of one each: group them and let each group run 8 jobs at a time.
 groups:
@@ -39,6 +51,12 @@ groups:
   speedup: summaries
   figure1: summaries
   figure2: summaries
+  motion_baselines: summaries
+  motion_topk: summaries
+  scaling_table: summaries
+  motion_online_table: summaries
+  sweep_table: summaries
+  motion_sweep_table: summaries
 group-components:
   synthetic: 8
   summaries: 8
