@@ -1,16 +1,22 @@
 # Two commands do everything on a fresh machine:
-#   make study   bootstrap the environment (idempotent) and run `snakemake --cores 2`
-#   make test    bootstrap the environment (idempotent) and run the test suite
+#   make study   bootstrap the runtime environment (idempotent), run `snakemake --cores 2`
+#   make test    bootstrap it with the development tools (idempotent), run the test suite
 PYTHON ?= python3
 VENV ?= .venv
 CORES ?= 2
 BIN := $(VENV)/bin
-# The stamp names the hash of the dependency spec: editing it re-installs, nothing else does.
+# Each stamp names the hash of its dependency spec: editing the spec re-installs, nothing
+# else does. The runtime (requirements.txt, the package) is all `make study` installs; the
+# development tools (requirements-dev.txt) come on top for `make test` and `make lint`.
 STAMP := $(VENV)/.installed-$(shell cat requirements.txt pyproject.toml | sha256sum | cut -c1-16)
+DEV_STAMP := $(VENV)/.dev-installed-$(shell cat requirements.txt requirements-dev.txt \
+	pyproject.toml | sha256sum | cut -c1-16)
 
-.PHONY: bootstrap study test lint bench report clean-results
+.PHONY: bootstrap bootstrap-dev study test lint bench clean-results
 
 bootstrap: $(STAMP)
+
+bootstrap-dev: $(DEV_STAMP)
 
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -20,13 +26,19 @@ $(STAMP): requirements.txt pyproject.toml
 	rm -f $(VENV)/.installed-*
 	touch $@
 
+# Both files in one pip call, so the tools resolve against the pinned runtime.
+$(DEV_STAMP): requirements.txt requirements-dev.txt pyproject.toml | $(STAMP)
+	$(BIN)/python -m pip install --quiet -r requirements.txt -r requirements-dev.txt
+	rm -f $(VENV)/.dev-installed-*
+	touch $@
+
 study: bootstrap
 	$(BIN)/snakemake --cores $(CORES)
 
-test: bootstrap
-	$(BIN)/pytest -n $(CORES) --dist loadfile
+test: bootstrap-dev
+	$(BIN)/pytest -n $(CORES) --dist loadgroup
 
-lint: bootstrap
+lint: bootstrap-dev
 	$(BIN)/ruff check src tests workflow/scripts benchmarks analysis
 	$(BIN)/ruff format --check src tests workflow/scripts benchmarks analysis
 	$(BIN)/snakefmt --check Snakefile workflow/rules

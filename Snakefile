@@ -17,6 +17,7 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/sweeps.smk"
 include: "workflow/rules/scaling.smk"
 include: "workflow/rules/online.smk"
+include: "workflow/rules/summary.smk"
 
 
 rule all:
@@ -27,3 +28,4 @@ rule all:
         sweep_targets(),
         scaling_targets(),
         online_targets(),
+        "results/summary.md",

@@ -21,7 +21,7 @@ learners:
   - lmnn_global
   - lmnn_local
 
-# Hyper-parameters per learner (constructor arguments of primsel.learners.*).
+# Hyper-parameters per learner (constructor arguments of primsel.selection.*).
 learner_params:
   random:
     random_state: 0         # seed of the random selection
@@ -132,6 +132,8 @@ motion_sweeps:
 # Motion study (paper V.B, Table III, Figure 2, the speedup).
 motion:
   seeds: [0]                # replicates (each plans its own library)
+  domain: planar_arm        # the robot (primsel.motion.domain): planar_arm, the paper's arm
+                            # (parameters under arm), or point_disc (a point among the discs)
   arm:
     link_lengths: [0.25, 0.25, 0.25, 0.25]   # 4-link planar arm, base at the origin
     start: [0.7853981633974483, -0.7853981633974483, 0.0, 0.0]   # (pi/4, -pi/4, 0, 0)

@@ -1,4 +1,6 @@
-# Conda environment with the same pinned versions as requirements.txt.
+# Conda environment with the runtime versions of requirements.txt: the jobs' environment
+# (rules' `conda:`, with --use-conda) and a conda user's environment for the study.
+# Development tools are not here: pip install -r requirements-dev.txt for tests and lint.
 # conda env create -f environment.yml && conda activate primsel && pip install --no-deps -e .
 name: primsel
 channels:
@@ -18,8 +20,3 @@ dependencies:
       - pyyaml==6.0.4
       - snakemake==9.27.1
       - snakemake-executor-plugin-cluster-generic==1.0.9
-      - pytest==9.2.0
-      - pytest-xdist==3.9.0
-      - pytest-benchmark==5.3.1
-      - ruff==0.17.7
-      - snakefmt==2.1.0

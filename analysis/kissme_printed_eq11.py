@@ -10,12 +10,12 @@ M_j = PSD[(A_j + lambda I)^-1 - (B_j + lambda I)^-1].
 
 import numpy as np
 
-from primsel.evaluation import adaptation_loss
-from primsel.learners import make_learner
-from primsel.learners.base import psd_factor, psd_project, sq_local_distances
-from primsel.learners.base import sq_mahalanobis_to_primitives as sq_global
-from primsel.nearfar import near_far_split
-from primsel.synthetic import SyntheticSpec, make_synthetic
+from primsel.selection import make_learner
+from primsel.selection.base import psd_factor, psd_project, sq_local_distances
+from primsel.selection.base import sq_mahalanobis_to_primitives as sq_global
+from primsel.selection.evaluation import adaptation_loss
+from primsel.selection.nearfar import near_far_split
+from primsel.synthetic.datasets import SyntheticSpec, make_synthetic
 
 DATASETS = {
     "basic": SyntheticSpec(),

@@ -17,7 +17,7 @@ import numba
 import numpy as np
 
 from primsel.motion.adaptation import AdaptParams, adaptation_diagnostics, failure_rates
-from primsel.motion.adaptation_reference import failure_rates_reference
+from primsel.motion.adaptation.reference import failure_rates_reference
 from primsel.motion.planning import plan
 from primsel.motion.problems import ProblemSampler
 

@@ -29,11 +29,11 @@ import time
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from primsel.baselines import FullScanSelector, LightningSelector, NCASelector
-from primsel.evaluation import adaptation_loss
-from primsel.learners import EuclideanSelector
+from primsel.extensions.collision_count import FullScanSelector, LightningSelector, NCASelector
 from primsel.motion.arm import DEFAULT_ARM, densify
 from primsel.motion.problems import ProblemSampler
+from primsel.selection import EuclideanSelector
+from primsel.selection.evaluation import adaptation_loss
 
 
 def motion_shape(seed, k=100, n=500, n_test=500, raw_dim=10, n_noise=90, edges=20):
@@ -100,7 +100,7 @@ def main():
     ap.add_argument("--max-iter", type=int, default=50, help="NCA max_iter")
     args = ap.parse_args()
     # NCA's degenerate classes are expected here (reported below), not worth a log line each
-    logging.getLogger("primsel.learners.base").setLevel(logging.ERROR)
+    logging.getLogger("primsel.selection.base").setLevel(logging.ERROR)
 
     with threadpool_limits(1):
         # ---- NCA

@@ -1,4 +1,4 @@
-"""Fit time of every learner in ``primsel.learners.LEARNERS``, on one core.
+"""Fit time of every learner in ``primsel.selection.LEARNERS``, on one core.
 
 Shapes:
 
@@ -29,8 +29,8 @@ import time
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from primsel.learners import LEARNERS, make_learner
-from primsel.nearfar import near_far_split
+from primsel.selection import LEARNERS, make_learner
+from primsel.selection.nearfar import near_far_split
 
 
 def synthetic(seed, n, k=10, n_test=1000, alpha=2.0, n_noise=3, edges_per_point=None, raw_dim=10):

@@ -1,4 +1,4 @@
-"""Measured online pipeline (issue 4.4): select -> adapt once -> PRM* fallback, per problem.
+"""Measured online pipeline (docs/online.md): select -> adapt once -> PRM* fallback, per problem.
 
 Default (self-contained, ~1-2 min): a library of ``--library`` primitives planned here with
 PRM* to a fixed roadmap size (``termination="vertices"``), ``--problems`` new problems from
@@ -34,14 +34,15 @@ from pathlib import Path
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from primsel.baselines import FullScanSelector, LightningSelector
-from primsel.learners import EuclideanSelector, load_learner
+from primsel.extensions.collision_count import FullScanSelector, LightningSelector
+from primsel.extensions.online.pipeline import run_online, run_planner_baseline
+from primsel.extensions.online.stats import summarize
 from primsel.motion.adaptation import DEFAULT_PARAMS, failure_rates
 from primsel.motion.arm import DEFAULT_ARM
-from primsel.motion.online import run_online, run_planner_baseline, summarize
 from primsel.motion.planning import plan
 from primsel.motion.problems import ProblemSampler, features, unpack_paths, unpack_problems
 from primsel.seeding import rng
+from primsel.selection import EuclideanSelector, load_learner
 
 
 def planned_library(n: int, n_vertices: int, seed: int):

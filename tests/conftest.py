@@ -1,9 +1,12 @@
-"""Shared fixtures: small synthetic datasets."""
+"""Shared fixtures: small synthetic datasets and a tiny motion library."""
 
 import numpy as np
 import pytest
 
-from primsel.synthetic import SyntheticSpec, make_synthetic
+from primsel.motion.arm import Arm
+from primsel.motion.planning import plan
+from primsel.motion.problems import Problem, ProblemSampler
+from primsel.synthetic.datasets import SyntheticSpec, make_synthetic
 
 
 @pytest.fixture(scope="session")
@@ -18,3 +21,43 @@ def noisy_small():
 @pytest.fixture()
 def rng():
     return np.random.default_rng(12345)
+
+
+@pytest.fixture(scope="session")
+def arm() -> Arm:
+    return Arm()
+
+
+@pytest.fixture(scope="session")
+def tiny_library():
+    """(paths, problems): 4 planned primitives and 12 new problems (deterministic)."""
+    sampler = ProblemSampler()
+    paths = []
+    pid = 0
+    while len(paths) < 4:
+        r = plan(
+            sampler.sample(7, "test-library", pid), seed=pid, termination="vertices", n_vertices=400
+        )
+        pid += 1
+        if r.solved:
+            paths.append(r.path)
+    problems = sampler.sample_many(7, "test-problems", range(12))
+    return paths, problems
+
+
+@pytest.fixture(scope="session")
+def straight_path(arm) -> np.ndarray:
+    return np.stack([arm.start_q, arm.goal_q])
+
+
+@pytest.fixture(scope="session")
+def blocking_problem(arm) -> Problem:
+    """An obstacle on the straight start-goal sweep (tip passes (0, 1)) but clear of both."""
+    return Problem(np.array([[0.0, 0.8]]), np.array([0.15]))
+
+
+@pytest.fixture(scope="session")
+def base_blocker() -> Problem:
+    """Unsolvable: joint 1 must pass pi/2 (its limits forbid the way round below), and then
+    link 1 (0,0)-(0,0.25) is inside this obstacle; it is clear of the start and the goal."""
+    return Problem(np.array([[0.0, 0.2]]), np.array([0.1]))

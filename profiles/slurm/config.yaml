@@ -54,9 +54,14 @@ groups:
   motion_baselines: summaries
   motion_topk: summaries
   scaling_table: summaries
+  scaling_report: summaries
+  speedup_report: summaries
+  motion_baselines_report: summaries
+  motion_topk_report: summaries
   motion_online_table: summaries
+  motion_online_report: summaries
+  summary: summaries
   sweep_table: summaries
-  motion_sweep_table: summaries
 group-components:
   synthetic: 8
   summaries: 8

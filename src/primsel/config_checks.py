@@ -1,48 +1,169 @@
-"""Semantic checks of the study config, beyond what the JSON schema can say.
+"""Checks of the study config: unknown keys, and what the JSON schema cannot say.
 
-The workflow runs these right after schema validation, so a bad config fails before any
-job starts, with a message naming the key and what is allowed.
+The workflow runs :func:`check_unknown_keys` first (a misspelt required key would
+otherwise be reported only as missing), then the schema validation, then
+:func:`check_config`, so a bad config fails before any job starts, with a message naming
+the key and what is allowed.
 """
 
 from __future__ import annotations
 
+import difflib
 import inspect
+import re
+
+from primsel.selection.registry import PAPER_LEARNERS, selector_class
 
 
 class ConfigError(ValueError):
     """An invalid configuration value (the message names the key)."""
 
 
-#: Motion sweep parameters taking integers (primsel.motion.sweep uses the same tuple).
+#: Motion sweep parameters taking integers (primsel.extensions.adaptation_sweep uses the
+#: same tuple).
 MOTION_INTEGER_PARAMS = ("max_rounds", "taper", "merge_gap", "n_trials", "edges_per_problem")
 
 
-def _allowed_params(learner: str) -> list[str]:
-    from primsel.learners import LEARNERS
+def unknown(path: str, allowed, what: str = "key") -> str:
+    """The message for a name that is not allowed, with the close matches to it.
 
-    sig = inspect.signature(LEARNERS[learner].__init__)
+    Parameters
+    ----------
+    path : str
+        Dotted config path of the name (``"synthetic.seeds"``); its last part is the name.
+    allowed : iterable of str
+        The names allowed there.
+    what : str
+        What the name is (``"key"``, ``"parameter"``, ``"learner"``).
+
+    Returns
+    -------
+    str
+        ``"<path>: unknown <what>; did you mean: <matches>?"``, or, when nothing is close,
+        ``"<path>: unknown <what>; allowed: <allowed>"``.
+    """
+    allowed = [str(a) for a in allowed]
+    matches = difflib.get_close_matches(path.rsplit(".", 1)[-1], allowed)
+    if matches:
+        return f"{path}: unknown {what}; did you mean: {', '.join(matches)}?"
+    return f"{path}: unknown {what}; allowed: {', '.join(allowed) or '(none)'}"
+
+
+def _extra_keys(err) -> list[str]:
+    """Messages for the keys an ``additionalProperties: false`` schema error is about."""
+    allowed = list(err.schema.get("properties", {}))
+    patterns = list(err.schema.get("patternProperties", {}))
+    prefix = "".join(f"{p}." for p in err.absolute_path)
+    return [
+        unknown(f"{prefix}{key}", allowed)
+        for key in err.instance
+        if key not in allowed and not any(re.search(p, str(key)) for p in patterns)
+    ]
+
+
+def unknown_keys(config: dict, schema: dict) -> list[str]:
+    """Every key of ``config`` that ``schema`` does not allow, at any depth.
+
+    Each object the schema closes (``additionalProperties: false``, the top level included)
+    is checked; inside maps keyed by names the user picks (``synthetic.datasets``,
+    ``sweeps``, ...) the entries are checked, not the names.
+
+    Parameters
+    ----------
+    config : dict
+        The study config.
+    schema : dict
+        The JSON schema (``workflow/schemas/config.schema.yaml``, loaded).
+
+    Returns
+    -------
+    list of str
+        One message per unknown key, sorted: its full dotted path and the close matches
+        (see :func:`unknown`); empty when there is none.
+    """
+    import jsonschema
+
+    errors = jsonschema.Draft202012Validator(schema).iter_errors(config)
+    return sorted(
+        msg
+        for err in errors
+        if err.validator == "additionalProperties" and err.validator_value is False
+        for msg in _extra_keys(err)
+    )
+
+
+def check_unknown_keys(config: dict, schema: dict) -> None:
+    """Raise :class:`ConfigError` listing every unknown key (see :func:`unknown_keys`).
+
+    Parameters
+    ----------
+    config : dict
+        The study config.
+    schema : dict
+        The JSON schema, loaded.
+    """
+    found = unknown_keys(config, schema)
+    if found:
+        raise ConfigError("\n".join(found))
+
+
+def constructor_params(name: str) -> list[str]:
+    """The constructor parameters of registered selector ``name``.
+
+    Parameters
+    ----------
+    name : str
+        A name of :data:`primsel.selection.registry.SELECTORS`.
+
+    Returns
+    -------
+    list of str
+        The parameter names of the class's ``__init__``, in order.
+    """
+    sig = inspect.signature(selector_class(name).__init__)
     return [p for p in sig.parameters if p != "self"]
 
 
-def check_learner_params(learner_params: dict) -> None:
-    from primsel.learners import LEARNERS
+def check_selector_params(key: str, name: str, params: dict | None) -> None:
+    """Raise :class:`ConfigError` for a parameter selector ``name`` does not take.
 
+    Parameters
+    ----------
+    key : str
+        Dotted config path of the parameters (``"learner_params.lmnn_global"``).
+    name : str
+        The selector's registry name.
+    params : dict or None
+        The configured constructor parameters.
+    """
+    allowed = constructor_params(name)
+    for param in params or {}:
+        if param not in allowed:
+            raise ConfigError(unknown(f"{key}.{param}", allowed, "parameter"))
+
+
+def check_learner_params(learner_params: dict) -> None:
+    """Raise :class:`ConfigError` for an unknown learner or learner parameter.
+
+    Parameters
+    ----------
+    learner_params : dict
+        ``learner_params`` of the config: paper learner name -> constructor parameters.
+    """
     for name, params in learner_params.items():
-        if name not in LEARNERS:
-            raise ConfigError(
-                f"learner_params.{name}: unknown learner; allowed: {', '.join(LEARNERS)}"
-            )
-        allowed = _allowed_params(name)
-        for key in params or {}:
-            if key not in allowed:
-                raise ConfigError(
-                    f"learner_params.{name}.{key}: unknown parameter; "
-                    f"allowed: {', '.join(allowed) or '(none)'}"
-                )
+        if name not in PAPER_LEARNERS:
+            raise ConfigError(unknown(f"learner_params.{name}", PAPER_LEARNERS, "learner"))
+        check_selector_params(f"learner_params.{name}", name, params)
 
 
 def check_config(config: dict) -> None:
-    """Raise :class:`ConfigError` for the first semantic problem found."""
+    """Raise :class:`ConfigError` for the first semantic problem found.
+
+    Parameters
+    ----------
+    config : dict
+        The study config, already valid against the schema.
+    """
     check_learner_params(config.get("learner_params", {}))
     for name, sweep in (config.get("sweeps") or {}).items():
         if name == "library_size":
@@ -73,19 +194,45 @@ def check_config(config: dict) -> None:
 
 
 def describe_schema_errors(config: dict, schema: dict) -> str:
-    """One line per schema violation: the config key, the bad value, what is allowed."""
+    """One line per schema violation: the config key, the bad value, what is allowed.
+
+    Parameters
+    ----------
+    config : dict
+        The study config.
+    schema : dict
+        The JSON schema, loaded.
+
+    Returns
+    -------
+    str
+        A heading and one indented line per violation (unknown keys as in
+        :func:`unknown_keys`).
+    """
     import jsonschema
 
     validator = jsonschema.Draft202012Validator(schema)
     lines = []
     for err in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.path))):
+        if err.validator == "additionalProperties" and err.validator_value is False:
+            lines.extend(f"  {msg}" for msg in _extra_keys(err))
+            continue
         key = ".".join(str(p) for p in err.absolute_path) or "(top level)"
         lines.append(f"  {key}: {err.message}")
     return "invalid config (workflow/schemas/config.schema.yaml):\n" + "\n".join(lines)
 
 
 def check_motion(m: dict) -> None:
+    """Raise :class:`ConfigError` for inconsistent ``motion`` settings.
+
+    Parameters
+    ----------
+    m : dict
+        The ``motion`` section, already valid against the schema.
+    """
     pools, probs = m["pools"], m["problems"]
+    for name, params in (m.get("baselines") or {}).items():
+        check_selector_params(f"motion.baselines.{name}", name, params)
     if pools["library_candidates"] < pools["library"]:
         raise ConfigError(
             f"motion.pools.library_candidates ({pools['library_candidates']}) must be >= "
@@ -124,6 +271,17 @@ def check_motion(m: dict) -> None:
 
 
 def check_motion_sweeps(sweeps: dict, motion: dict, synthetic_sweeps: dict) -> None:
+    """Raise :class:`ConfigError` for a motion sweep the study cannot run.
+
+    Parameters
+    ----------
+    sweeps : dict
+        ``motion_sweeps`` of the config: sweep name -> sweep.
+    motion : dict
+        The ``motion`` section.
+    synthetic_sweeps : dict
+        ``sweeps`` of the config (the names are shared with it).
+    """
     pools = motion["pools"]
     for name, sweep in sweeps.items():
         key = f"motion_sweeps.{name}"

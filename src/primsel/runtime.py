@@ -12,7 +12,14 @@ from pathlib import Path
 
 
 def limit_threads(n_threads: int) -> None:
-    """Cap BLAS/OpenMP and numba threads so concurrent jobs do not oversubscribe."""
+    """Cap BLAS/OpenMP and numba threads so concurrent jobs do not oversubscribe.
+
+    Parameters
+    ----------
+    n_threads : int
+        Thread limit (values below 1 count as 1); numba's is further capped at its
+        configured maximum, and skipped when numba is not installed.
+    """
     n_threads = max(1, int(n_threads))
     from threadpoolctl import threadpool_limits
 
@@ -26,7 +33,22 @@ def limit_threads(n_threads: int) -> None:
 
 
 def setup_logging(log_path: str | Path | None = None, level: int = logging.INFO) -> logging.Logger:
-    """Log to ``log_path`` (a job's log file) and to stderr."""
+    """Log to ``log_path`` (a job's log file) and to stderr.
+
+    Replaces any handlers already configured on the root logger.
+
+    Parameters
+    ----------
+    log_path : str or path-like, optional
+        Log file, overwritten; its folder is created. Only stderr when ``None``.
+    level : int
+        Root logging level.
+
+    Returns
+    -------
+    logging.Logger
+        The ``primsel`` logger.
+    """
     handlers: list[logging.Handler] = [logging.StreamHandler(sys.stderr)]
     if log_path is not None:
         Path(log_path).parent.mkdir(parents=True, exist_ok=True)

@@ -1,26 +1,39 @@
-"""Ablation sweeps of the synthetic study: one parameter varied over a list of values.
+"""Parameter sweeps: one parameter varied over a list of values, one *cell* per value.
 
-A sweep names a dataset of the synthetic study, a parameter and its values; each value is
-one *cell*, evaluated for the sweep's learners over the study's seeds.  Sweepable
-parameters and where they act:
+One mechanism serves both studies. A sweep names a parameter and its values; each cell is
+a folder ``results/sweeps/{sweep}/{param}~{value}/`` (``snakemake.utils.Paramspace``) whose
+learners are fitted and evaluated by :func:`evaluate_cell`, and whose table row format is
+shared.
+
+Synthetic study (``sweeps:`` in the config): a sweep names a dataset; the cell's data are
+drawn in the job for every seed of the study. Sweepable:
 
 * ``eps``: the near/far tolerance (paper III.D);
 * ``alpha``, ``noise_dims``, ``n_train``, ``n_test``, ``edge_fraction``: the dataset;
 * ``mu``, ``margin``, ``reg``, ``max_iter``: the learners that take that hyper-parameter
   (others ignore it and serve as reference lines).
+
+Motion study (``motion_sweeps:``; not from the paper): a cell's ``data.npz`` is computed by
+its own job (:mod:`primsel.extensions.adaptation_sweep`: the adaptation costs at one value
+of an adaptation setting), then evaluated here like a synthetic cell. The library size is a
+sweep of the motion study too: its cells are prefixes of one planned pool
+(``motion.scaling``), built by the study's own data and fit rules.
 """
 
 from __future__ import annotations
 
 import inspect
 import logging
+from collections.abc import Iterable
 
-from primsel.evaluation import evaluate
-from primsel.learners import LEARNERS, make_learner
-from primsel.nearfar import near_far_split
-from primsel.synthetic import SyntheticSpec, make_synthetic
+from primsel.selection import LEARNERS, make_learner
+from primsel.selection.evaluation import evaluate
+from primsel.selection.nearfar import near_far_split
+from primsel.synthetic.datasets import SyntheticSpec, make_synthetic
 
 log = logging.getLogger(__name__)
+
+# --------------------------------------------------------------------------- synthetic
 
 DATASET_PARAMS = ("alpha", "noise_dims", "n_train", "n_test", "edge_fraction")
 LEARNER_PARAMS = ("mu", "margin", "reg", "max_iter")
@@ -29,13 +42,53 @@ INTEGER_PARAMS = ("noise_dims", "n_train", "n_test", "max_iter")
 
 
 def takes(learner: str, param: str) -> bool:
+    """Whether the constructor of ``learner`` has a parameter ``param``.
+
+    Parameters
+    ----------
+    learner : str
+        One of the paper's learners (``KeyError`` otherwise).
+    param : str
+        Parameter name.
+
+    Returns
+    -------
+    bool
+    """
     return param in inspect.signature(LEARNERS[learner].__init__).parameters
 
 
 def cell_setup(
     param: str, value, spec: dict, eps: float, learner_params: dict[str, dict]
 ) -> tuple[dict, float, dict[str, dict]]:
-    """(dataset spec, eps, learner params) of one cell: the base setup with param = value."""
+    """(dataset spec, eps, learner params) of one cell: the base setup with param = value.
+
+    Parameters
+    ----------
+    param : str
+        One of :data:`SWEEPABLE`.
+    value : float or int
+        The cell's value (cast to int for :data:`INTEGER_PARAMS`).
+    spec : dict
+        Base :class:`~primsel.synthetic.datasets.SyntheticSpec` fields (not modified).
+    eps : float
+        Base near/far tolerance.
+    learner_params : dict
+        Learner name -> constructor parameters (not modified); a learner hyper-parameter
+        is set only on the learners whose constructor takes it.
+
+    Returns
+    -------
+    spec : dict
+    eps : float
+    learner_params : dict
+        Copies with ``param`` set to ``value``.
+
+    Raises
+    ------
+    ValueError
+        If ``param`` is not sweepable.
+    """
     if param not in SWEEPABLE:
         raise ValueError(f"unknown sweep parameter {param!r}; allowed: {', '.join(SWEEPABLE)}")
     if param in INTEGER_PARAMS:
@@ -52,20 +105,67 @@ def cell_setup(
     return spec, eps, learner_params
 
 
-def run_cell(spec: dict, seeds, eps: float, learner_params: dict[str, dict]) -> list[dict]:
-    """Evaluate every learner on every seed of one cell: one record per (learner, seed)."""
+def synthetic_datasets(spec: dict, seeds: Iterable[int]):
+    """(seed, data) of a synthetic cell, drawn lazily one seed at a time.
+
+    Parameters
+    ----------
+    spec : dict
+        :class:`~primsel.synthetic.datasets.SyntheticSpec` fields (validated there).
+    seeds : iterable of int
+        Replicate seeds.
+
+    Yields
+    ------
+    seed : int
+    data : dict of str to ndarray
+        :func:`~primsel.synthetic.datasets.make_synthetic`'s arrays.
+    """
     spec = SyntheticSpec(**spec)
-    records = []
     for seed in seeds:
-        data = make_synthetic(spec, seed)
+        yield int(seed), make_synthetic(spec, seed)
+
+
+# --------------------------------------------------------------------------- evaluation
+
+
+def evaluate_cell(
+    datasets: Iterable[tuple[int, dict]],
+    eps: float,
+    learner_params: dict[str, dict],
+    train_cost_key: str = "train_cost",
+) -> list[dict]:
+    """Fit and evaluate every learner of a cell on each of its datasets.
+
+    Parameters
+    ----------
+    datasets : iterable of (seed, data)
+        ``data`` holds the ``data.npz`` arrays of one replicate (primitives, train_X,
+        train_cost, test_X, test_cost, and ``train_cost_key``).
+    eps : float
+        Near/far tolerance of the split (paper III.D).
+    learner_params : dict
+        Learner name -> constructor parameters, in table order.
+    train_cost_key : str
+        Costs the training loss is measured on: ``train_cost_full`` in the synthetic study
+        (every training cost is known), ``train_cost`` in the motion study.
+
+    Returns
+    -------
+    list of dict
+        One record per (seed, learner): ``learner``, ``seed`` and
+        :func:`~primsel.selection.evaluation.evaluate`'s columns.
+    """
+    records = []
+    for seed, data in datasets:
         split = near_far_split(data["train_cost"], eps)
         for name, params in learner_params.items():
             sel = make_learner(name, **params).fit(
                 data["primitives"], data["train_X"], data["train_cost"], split=split
             )
             res = evaluate(
-                sel, data["train_X"], data["train_cost_full"], data["test_X"], data["test_cost"]
+                sel, data["train_X"], data[train_cost_key], data["test_X"], data["test_cost"]
             )
             records.append({"learner": name, "seed": int(seed), **res})
-        log.info("seed %d: %d learners evaluated", seed, len(learner_params))
+            log.info("seed %d, %s: test loss %.4f", seed, name, res["test_loss"])
     return records

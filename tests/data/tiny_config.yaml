@@ -42,6 +42,7 @@ motion_sweeps:
   adapt_budget: {param: max_rounds, values: [5, 10], n_train: 6, n_test: 4, learners: [euclidean, kissme_local]}
 motion:
   seeds: [0]
+  domain: planar_arm
   arm:
     link_lengths: [0.25, 0.25, 0.25, 0.25]
     start: [0.7853981633974483, -0.7853981633974483, 0.0, 0.0]

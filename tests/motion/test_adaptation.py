@@ -2,13 +2,14 @@ import numba
 import numpy as np
 import pytest
 
+from primsel.codebase import closure
 from primsel.motion.adaptation import (
     AdaptParams,
     adapt_once,
     adaptation_diagnostics,
     failure_rates,
 )
-from primsel.motion.adaptation_reference import densify_np, failure_rates_reference
+from primsel.motion.adaptation.reference import densify_np, failure_rates_reference
 from primsel.motion.arm import densify, path_is_free
 from primsel.motion.problems import Problem
 
@@ -100,6 +101,13 @@ def test_kernel_equals_numpy_reference_exactly(tiny_library):
 def test_reference_densify_matches(tiny_library):
     for p in tiny_library[0]:
         np.testing.assert_array_equal(densify(p, 0.05), densify_np(p, 0.05))
+
+
+def test_reference_does_not_import_the_kernel():
+    deps = closure("primsel.motion.adaptation.reference")
+    assert "primsel.motion.adaptation.params" in deps
+    assert "primsel.motion.adaptation.kernel" not in deps
+    assert "primsel.motion.adaptation.driver" not in deps
 
 
 def test_rates_do_not_depend_on_sharding_or_threads(tiny_library):

@@ -3,6 +3,7 @@
 import sys
 from pathlib import Path
 
+import yaml
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import min_version, validate
 
@@ -13,20 +14,26 @@ sys.path.insert(0, str(Path(workflow.basedir) / "src"))
 from primsel.config_checks import (  # noqa: E402
     ConfigError,
     check_config,
+    check_unknown_keys,
     describe_schema_errors,
 )
-from primsel.tables import table_title  # noqa: E402
+from primsel.report.tables import table_title  # noqa: E402
 
 SCHEMA = Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"
+SCHEMA_SPEC = yaml.safe_load(SCHEMA.read_text())
+try:
+    # Unknown keys first, at every level: a misspelt required key would otherwise be
+    # reported only as missing.
+    check_unknown_keys(config, SCHEMA_SPEC)
+except ConfigError as err:
+    raise ValueError(
+        "\n".join(f"invalid config: {line}" for line in str(err).splitlines())
+    ) from None
 try:
     validate(config, schema=str(SCHEMA))  # also fills schema defaults
 except WorkflowError:
-    import yaml
-
     # Snakemake's own message dumps the whole schema; name just the keys at fault.
-    raise ValueError(
-        describe_schema_errors(config, yaml.safe_load(SCHEMA.read_text()))
-    ) from None
+    raise ValueError(describe_schema_errors(config, SCHEMA_SPEC)) from None
 try:
     check_config(config)
 except ConfigError as err:
@@ -35,45 +42,26 @@ except ConfigError as err:
 
 ENV_FILE = "../../environment.yml"
 # Snakemake tracks only the script named in `script:`; every rule also takes the package
-# modules it runs as inputs, so editing a learner reruns exactly that learner's jobs.
-import primsel  # noqa: E402
-
-PKG = Path(primsel.__file__).parent
-LEARNER_MODULES = {
-    "random": ["simple"],
-    "euclidean": ["simple"],
-    "covariance_local": ["covariance"],
-    "kissme_global": ["covariance"],
-    "kissme_local": ["covariance"],
-    "lmnn_global": ["lmnn", "optim"],
-    "lmnn_local": ["lmnn", "optim"],
-    "direct_global": ["direct", "optim"],
-}
+# modules it runs as inputs (with everything they import, read from the source by
+# primsel.codebase), so editing a learner reruns exactly that learner's jobs.
+from primsel.codebase import module_files  # noqa: E402
+from primsel.selection.registry import entry as selector_entry  # noqa: E402
 
 
 def pkg(*modules):
-    """Paths of package modules (``"io"``, ``"motion/study"``) plus the shared job helpers."""
-    names = dict.fromkeys(["io", "runtime", *modules])
-    return [str(PKG / f"{m}.py") for m in names]
+    """Files of package modules (dotted, below ``primsel``: ``"motion.study"``), with every
+    package module they import, plus the shared job helpers."""
+    return module_files(*(f"primsel.{m}" for m in ("io", "runtime", *modules)))
 
 
 def learner_code(*learners, extra=()):
-    """Package modules of the given learners (and of ``extra`` modules), no duplicates."""
-    mods = ["learners/base", "nearfar", "evaluation"]
-    for name in learners:
-        mods += [f"learners/{m}" for m in LEARNER_MODULES[name]]
-    return pkg(*mods, *extra)
+    """Package files the fit of the given selectors runs (and of ``extra`` modules)."""
+    mods = [selector_entry(name).module.removeprefix("primsel.") for name in learners]
+    return pkg("selection.nearfar", "selection.evaluation", *mods, *extra)
 
 
-MOTION_CODE = [
-    "motion/arm",
-    "motion/problems",
-    "motion/study",
-    "motion/planning",
-    "motion/adaptation",
-    "motion/rng",
-    "seeding",
-]
+# The motion study's pipeline: problems, planning, adaptation (and what they import).
+MOTION_CODE = ["motion.study"]
 
 LEARNERS = list(config["learners"])
 SYN = config["synthetic"]
@@ -94,9 +82,11 @@ wildcard_constraints:
     learner="|".join(LEARNERS),
     seed=r"\d+",
     group=r"synthetic/[a-z][a-z0-9_]*",
-    # the synthetic sweeps by name (results/sweeps/library_size/ is the motion scaling)
-    sweep="|".join(config.get("sweeps") or {}) or "(?!)",
-    msweep="|".join(config.get("motion_sweeps") or {}) or "(?!)",
+    # sweeps by name (results/sweeps/library_size/ is the motion library-size scaling)
+    sweep="|".join(
+        [*(config.get("sweeps") or {}), *(config.get("motion_sweeps") or {})]
+    )
+    or "(?!)",
 
 
 def group_seeds(group):
@@ -145,61 +135,85 @@ def motion_cost_files(split, kind):
     )
 
 
-# Ablation sweeps: one Paramspace per sweep; a cell is one value ("param~value").
+# Sweeps of either study, by name: one Paramspace per sweep; a cell is one value
+# ("param~value") in results/sweeps/{sweep}/{cell}/. Names are unique across both
+# (checked with the config).
 import pandas as pd  # noqa: E402
 from snakemake.utils import Paramspace  # noqa: E402
 
-SWEEPS = config.get("sweeps") or {}
-SWEEP_SPACES = {
-    name: Paramspace(pd.DataFrame({s["param"]: s["values"]}))
-    for name, s in SWEEPS.items()
+SWEEPS = {
+    **{n: {**s, "study": "synthetic"} for n, s in (config.get("sweeps") or {}).items()},
+    **{
+        n: {**s, "study": "motion"}
+        for n, s in (config.get("motion_sweeps") or {}).items()
+    },
 }
 SWEEP_CELLS = {
-    name: dict(zip(space.instance_patterns, SWEEPS[name]["values"]))
-    for name, space in SWEEP_SPACES.items()
-}
-
-
-def sweep_cell_setup(wildcards):
-    """Everything one sweep cell computes from: a changed value reruns that cell only."""
-    sweep = SWEEPS[wildcards.sweep]
-    dataset = {
-        **SYN["datasets"][sweep["dataset"]],
-        "n_primitives": SYN["n_primitives"],
-        "dim": SYN["dim"],
-    }
-    return {
-        "param": sweep["param"],
-        "value": SWEEP_CELLS[wildcards.sweep][wildcards.cell],
-        "spec": dataset,
-        "eps": config["near_far"]["eps"],
-        "seeds": SYN_SEEDS,
-        "learner_params": {
-            name: config["learner_params"].get(name, {}) for name in sweep["learners"]
-        },
-    }
-
-
-# Motion sweeps (adaptation settings): same folder layout, their own cell rule.
-MOTION_SWEEPS = config.get("motion_sweeps") or {}
-MOTION_SWEEP_CELLS = {
     name: dict(
         zip(
             Paramspace(pd.DataFrame({s["param"]: s["values"]})).instance_patterns,
             s["values"],
         )
     )
-    for name, s in MOTION_SWEEPS.items()
+    for name, s in SWEEPS.items()
 }
+MOTION_SWEEPS = [name for name, s in SWEEPS.items() if s["study"] == "motion"]
+
+
+def sweep_cell_setup(wildcards):
+    """Everything one sweep cell's evaluation computes from: a changed value, eps or
+    learner parameter reruns that cell only (a motion cell's costs are its data job's).
+    """
+    sweep = SWEEPS[wildcards.sweep]
+    setup = {
+        "study": sweep["study"],
+        "param": sweep["param"],
+        "value": SWEEP_CELLS[wildcards.sweep][wildcards.cell],
+        "eps": config["near_far"]["eps"],
+        "learner_params": {
+            name: config["learner_params"].get(name, {}) for name in sweep["learners"]
+        },
+    }
+    if sweep["study"] == "motion":
+        return {**setup, "seed": MOTION_SEEDS[0]}
+    dataset = {
+        **SYN["datasets"][sweep["dataset"]],
+        "n_primitives": SYN["n_primitives"],
+        "dim": SYN["dim"],
+    }
+    return {**setup, "spec": dataset, "seeds": SYN_SEEDS}
+
+
+def sweep_cell_data(wildcards):
+    """A motion cell's data.npz (computed by its own job); a synthetic cell draws its own."""
+    if SWEEPS[wildcards.sweep]["study"] == "motion":
+        return [f"results/sweeps/{wildcards.sweep}/{wildcards.cell}/data.npz"]
+    return []
+
+
+def sweep_cell_code(wildcards):
+    sweep = SWEEPS[wildcards.sweep]
+    extra = (
+        ["sweeps"] if sweep["study"] == "motion" else ["sweeps", "synthetic.datasets"]
+    )
+    return learner_code(*sweep["learners"], extra=extra)
+
+
+def sweep_subject(wildcards):
+    """What a sweep varies its parameter on, for the table title."""
+    sweep = SWEEPS[wildcards.sweep]
+    if sweep["study"] == "synthetic":
+        return sweep["dataset"]
+    return f"the motion study (first {sweep['n_test']} test problems)"
 
 
 def motion_sweep_data_setup(wildcards):
     """What a motion sweep cell's costs depend on (not eps or the learners: a changed
     learner parameter refits the cell without recomputing its costs)."""
-    sweep = MOTION_SWEEPS[wildcards.msweep]
+    sweep = SWEEPS[wildcards.sweep]
     return {
         "param": sweep["param"],
-        "value": MOTION_SWEEP_CELLS[wildcards.msweep][wildcards.cell],
+        "value": SWEEP_CELLS[wildcards.sweep][wildcards.cell],
         "n_train": sweep["n_train"],
         "n_test": sweep["n_test"],
         "seed": MOTION_SEEDS[0],
@@ -212,23 +226,10 @@ def motion_sweep_data_setup(wildcards):
     }
 
 
-def motion_sweep_fit_setup(wildcards):
-    sweep = MOTION_SWEEPS[wildcards.msweep]
-    return {
-        "param": sweep["param"],
-        "value": MOTION_SWEEP_CELLS[wildcards.msweep][wildcards.cell],
-        "seed": MOTION_SEEDS[0],
-        "eps": config["near_far"]["eps"],
-        "learner_params": {
-            name: config["learner_params"].get(name, {}) for name in sweep["learners"]
-        },
-    }
-
-
 def sweep_targets():
     return [
         f"results/sweeps/{name}/{kind}"
-        for name in [*SWEEPS, *MOTION_SWEEPS]
+        for name in SWEEPS
         for kind in ("table.csv", "plot.png")
     ]
 

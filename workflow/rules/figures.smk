@@ -4,7 +4,7 @@
 rule synthetic_bar_chart:
     input:
         tables=expand("results/tables/{table}.csv", table=list(SYN_TABLES)),
-        code=pkg("plots", "tables"),
+        code=pkg("report.plots", "report.tables"),
     output:
         png=report(
             "results/figures/synthetic_losses.png",
@@ -28,7 +28,8 @@ rule synthetic_bar_chart:
 rule figure1:
     input:
         code=learner_code(
-            *config["figure1"]["learners"], extra=("figure1", "plots", "synthetic")
+            *config["figure1"]["learners"],
+            extra=("synthetic.figure1", "report.plots", "synthetic.datasets"),
         ),
     output:
         png=report(
@@ -59,8 +60,7 @@ rule figure1:
 rule figure2:
     input:
         library=f"results/motion/seed{MOTION_SEEDS[0]}/library.npz",
-        problems=f"results/motion/seed{MOTION_SEEDS[0]}/problems.npz",
-        code=pkg("motion/report", "motion/study", "motion/arm", "plots"),
+        code=pkg("report.motion", "report.plots", "motion.domain", "motion.study"),
     output:
         png=report(
             "results/figures/figure2.png",
@@ -76,8 +76,7 @@ rule figure2:
         ENV_FILE
     threads: 1
     params:
-        arm=MOTION["arm"],
+        domain=MOTION_DOMAIN,
         problem=MOTION["figure2"]["problem"],
-        box=MOTION["problems"]["box"],
     script:
         "../scripts/figure2.py"

@@ -6,7 +6,7 @@
 rule near_far_split:
     input:
         data=expand("results/synthetic/{{dataset}}/seed{seed}/data.npz", seed=SYN_SEEDS),
-        code=pkg("nearfar"),
+        code=pkg("selection.nearfar"),
     output:
         split=expand(
             "results/synthetic/{{dataset}}/seed{seed}/split.npz", seed=SYN_SEEDS
@@ -63,7 +63,7 @@ rule fit_learner:
 use rule near_far_split as motion_near_far_split with:
     input:
         data=expand("results/motion/seed{seed}/data.npz", seed=MOTION_SEEDS),
-        code=pkg("nearfar"),
+        code=pkg("selection.nearfar"),
     output:
         split=expand("results/motion/seed{seed}/split.npz", seed=MOTION_SEEDS),
         summary="results/motion/split_summary.json",

@@ -1,5 +1,12 @@
 # Stage: the motion study (paper V.B): problems, the PRM* library, adaptation costs.
 
+from primsel.motion.domain import domain_config
+
+# The robot (motion.domain, primsel.motion.domain): the jobs get the domain's name and
+# parameters; those that sample problems or compute features also the problem settings.
+MOTION_DOMAIN = domain_config(MOTION)
+MOTION_ROBOT = domain_config(MOTION, problems=False)
+
 
 rule motion_problems:
     input:
@@ -15,8 +22,7 @@ rule motion_problems:
         ENV_FILE
     threads: 1
     params:
-        arm=MOTION["arm"],
-        problems=MOTION["problems"],
+        domain=MOTION_DOMAIN,
         pools=MOTION["pools"],
     script:
         "../scripts/motion_problems.py"
@@ -37,7 +43,7 @@ rule motion_plan_shard:
         ENV_FILE
     threads: 1
     params:
-        arm=MOTION["arm"],
+        domain=MOTION_ROBOT,
         planning={k: v for k, v in MOTION["planning"].items() if k != "shards"},
         n_shards=MOTION["planning"]["shards"],
         resolution=MOTION["adapt"]["resolution"],
@@ -72,7 +78,7 @@ rule motion_library:
         ENV_FILE
     threads: 1
     params:
-        arm=MOTION["arm"],
+        domain=MOTION_ROBOT,
         n_library=MOTION["pools"]["library"],
         n_pool=MOTION_POOL_SIZE,
         resolution=MOTION["adapt"]["resolution"],
@@ -98,7 +104,7 @@ rule motion_costs_shard:
         ENV_FILE
     threads: 1
     params:
-        arm=MOTION["arm"],
+        domain=MOTION_ROBOT,
         adapt={
             k: v for k, v in MOTION["adapt"].items() if k not in ("shards", "n_trials")
         },
@@ -140,7 +146,7 @@ rule motion_adaptation_report:
     input:
         problems=f"results/motion/seed{MOTION_SEEDS[0]}/problems.npz",
         library=f"results/motion/seed{MOTION_SEEDS[0]}/library.npz",
-        code=pkg(*MOTION_CODE, "motion/report", "motion/adaptation_reference"),
+        code=pkg(*MOTION_CODE, "report.motion", "motion.adaptation.calibration"),
     output:
         report="results/motion/adaptation_report.md",
         data="results/motion/adaptation_diagnostics.json",

@@ -1,7 +1,8 @@
-# Stage: the measured online pipeline of the motion study (issue 4.4, not from the paper).
+# Stage: the measured online pipeline of the motion study (not from the paper; docs/online.md).
 # On the first n_problems test problems of the first motion seed, every learner and every
 # collision-count baseline of motion.online.baselines runs select -> adapt once -> PRM*
-# fallback; PRM* and RRTConnect plan the same problems from scratch. One job per method.
+# fallback; PRM* and RRTConnect plan the same problems from scratch. One job per method,
+# then the tables (data) and the report (Markdown, figure) from them.
 # Every output holds wall times: not byte-reproducible.
 
 ONLINE = MOTION["online"]
@@ -25,15 +26,15 @@ ONLINE_MODEL = {
     )
     for m, kind in ONLINE_KIND.items()
 }
+# the package code a job runs: the run loop (it imports the collision-count selectors), the
+# selector registry, and a learner its own module
 ONLINE_CODE = {
     m: (
-        learner_code(m, extra=(*MOTION_CODE, "motion/online", "baselines"))
-        if kind == "learner"
-        else pkg(
-            *MOTION_CODE,
-            "motion/online",
-            *(["baselines"] if kind == "baseline" else []),
+        learner_code(
+            m, extra=(*MOTION_CODE, "extensions.online.study", "selection.registry")
         )
+        if kind == "learner"
+        else pkg(*MOTION_CODE, "extensions.online.study", "selection.registry")
     )
     for m, kind in ONLINE_KIND.items()
 }
@@ -82,14 +83,33 @@ rule motion_online_run:
 
 rule motion_online_table:
     input:
-        data=ONLINE_DATA,
         runs=expand(ONLINE_RUN, method=ONLINE_METHODS),
-        code=pkg(
-            "motion/online", "motion/online_plots", "motion/report", "plots", "tables"
-        ),
+        code=pkg("extensions.online.stats"),
     output:
         csv="results/tables/online.csv",
         summary="results/tables/online_summary.csv",
+    log:
+        "results/logs/tables/online.log",
+    benchmark:
+        "results/benchmarks/tables/online.tsv"
+    conda:
+        ENV_FILE
+    threads: 1
+    params:
+        methods=ONLINE_METHODS,
+        nominal_adapt_s=MOTION["speedup"]["nominal_adapt_s"],
+        nominal_plan_s=MOTION["speedup"]["nominal_plan_s"],
+    script:
+        "../scripts/motion_online_table.py"
+
+
+rule motion_online_report:
+    input:
+        data=ONLINE_DATA,
+        summary="results/tables/online_summary.csv",
+        runs=expand(ONLINE_RUN, method=ONLINE_METHODS),
+        code=pkg("report.online"),
+    output:
         md="results/tables/online.md",
         png=report(
             "results/figures/online.png",
@@ -98,9 +118,9 @@ rule motion_online_table:
         ),
         pdf="results/figures/online.pdf",
     log:
-        "results/logs/tables/online.log",
+        "results/logs/tables/online_report.log",
     benchmark:
-        "results/benchmarks/tables/online.tsv"
+        "results/benchmarks/tables/online_report.tsv"
     conda:
         ENV_FILE
     threads: 1
@@ -113,7 +133,7 @@ rule motion_online_table:
         nominal_adapt_s=MOTION["speedup"]["nominal_adapt_s"],
         nominal_plan_s=MOTION["speedup"]["nominal_plan_s"],
     script:
-        "../scripts/motion_online_table.py"
+        "../scripts/motion_online_report.py"
 
 
 # rule all takes these; a lambda, since functions beside rules trip `snakemake --lint`

@@ -1,4 +1,4 @@
-# Stage: library-size scaling of the motion study (issue 4.3), one folder per size.
+# Stage: library-size scaling of the motion study (not from the paper), one folder per size.
 # A size-s library is the first s primitives of the planned pool; each size has its own
 # training edges (motion.edges_per_problem of its s primitives); the test costs of the
 # main library's columns are reused and only the columns beyond it are computed (once,
@@ -26,7 +26,7 @@ rule scaling_costs_shard:
     threads: 1
     params:
         seed=SCALE_SEED,
-        arm=MOTION["arm"],
+        domain=MOTION_ROBOT,
         adapt={
             k: v for k, v in MOTION["adapt"].items() if k not in ("shards", "n_trials")
         },
@@ -43,7 +43,7 @@ rule scaling_costs_shard:
 rule scaling_data:
     input:
         problems=f"{SCALE_SRC}/problems.npz",
-        pool=f"{SCALE_SRC}/pool.npz",
+        library=f"{SCALE_SRC}/pool.npz",
         train=lambda wc: scaling_shards(wc, ".npz")["train"],
         test=lambda wc: scaling_shards(wc, ".npz")["test"],
         train_timing=lambda wc: scaling_shards(wc, "_timing.json")["train"],
@@ -62,14 +62,16 @@ rule scaling_data:
     conda:
         ENV_FILE
     threads: 1
+    params:
+        size=lambda wc: int(wc.size),
     script:
-        "../scripts/scaling_data.py"
+        "../scripts/motion_data.py"
 
 
 use rule near_far_split as scaling_near_far_split with:
     input:
         data=[f"{SCALE_CELL}/data.npz"],
-        code=pkg("nearfar"),
+        code=pkg("selection.nearfar"),
     output:
         split=[f"{SCALE_CELL}/split.npz"],
         summary=f"{SCALE_CELL}/split_summary.json",
@@ -119,21 +121,10 @@ rule scaling_table:
             cell=SCALE_CELLS,
             learner=LEARNERS,
         ),
-        adapt_timing=f"{SCALE_SRC}/costs_timing.json",
-        code=learner_code(
-            *LEARNERS,
-            extra=("baselines", "retrieval", "plots", "tables", *MOTION_CODE),
-        ),
+        code=learner_code(*LEARNERS, extra=("extensions.scaling", *MOTION_CODE)),
     output:
         csv=f"{SCALE_DIR}/table.csv",
         timing=f"{SCALE_DIR}/selection_time.csv",
-        md=f"{SCALE_DIR}/scaling_summary.md",
-        png=report(
-            f"{SCALE_DIR}/scaling.png",
-            caption="../report/scaling.rst",
-            category="Sweeps",
-        ),
-        pdf=f"{SCALE_DIR}/scaling.pdf",
     log:
         "results/logs/sweeps/library_size/table.log",
     benchmark:
@@ -147,6 +138,32 @@ rule scaling_table:
         fullscan=MOTION["baselines"]["fullscan"],
         arm=MOTION["arm"],
         repeats=MOTION["timing_repeats"],
-        nominal_adapt_s=MOTION["speedup"]["nominal_adapt_s"],
     script:
         "../scripts/scaling_table.py"
+
+
+rule scaling_report:
+    input:
+        csv=f"{SCALE_DIR}/table.csv",
+        timing=f"{SCALE_DIR}/selection_time.csv",
+        adapt_timing=f"{SCALE_SRC}/costs_timing.json",
+        code=pkg("report.extensions", "report.plots"),
+    output:
+        md=f"{SCALE_DIR}/scaling_summary.md",
+        png=report(
+            f"{SCALE_DIR}/scaling.png",
+            caption="../report/scaling.rst",
+            category="Sweeps",
+        ),
+        pdf=f"{SCALE_DIR}/scaling.pdf",
+    log:
+        "results/logs/sweeps/library_size/report.log",
+    benchmark:
+        "results/benchmarks/sweeps/library_size/report.tsv"
+    conda:
+        ENV_FILE
+    threads: 1
+    params:
+        nominal_adapt_s=MOTION["speedup"]["nominal_adapt_s"],
+    script:
+        "../scripts/scaling_report.py"

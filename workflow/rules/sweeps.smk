@@ -1,10 +1,38 @@
-# Stage: ablation sweeps (snakemake.utils.Paramspace), one job per cell: the synthetic
-# study's (sweeps:) and the motion study's adaptation settings (motion_sweeps:).
+# Stage: parameter sweeps of either study (snakemake.utils.Paramspace), one folder per
+# cell, results/sweeps/{sweep}/{param}~{value}/: a motion cell first computes its costs
+# (motion_sweep_data), then every cell fits and evaluates the sweep's learners
+# (sweep_cell), and each sweep has one table and plot (sweep_table).
+
+
+rule motion_sweep_data:
+    input:
+        problems=f"results/motion/seed{MOTION_SEEDS[0]}/problems.npz",
+        library=f"results/motion/seed{MOTION_SEEDS[0]}/library.npz",
+        code=pkg("extensions.adaptation_sweep", *MOTION_CODE),
+    output:
+        data="results/sweeps/{sweep}/{cell}/data.npz",
+        summary="results/sweeps/{sweep}/{cell}/costs_summary.json",
+        timing="results/sweeps/{sweep}/{cell}/costs_timing.json",
+    log:
+        "results/logs/sweeps/{sweep}/{cell}_data.log",
+    benchmark:
+        "results/benchmarks/sweeps/{sweep}/{cell}_data.tsv"
+    wildcard_constraints:
+        sweep="|".join(MOTION_SWEEPS) or "(?!)",
+        cell=r"[a-z_]+~[-0-9.e+]+",
+    conda:
+        ENV_FILE
+    threads: 2
+    params:
+        setup=motion_sweep_data_setup,
+    script:
+        "../scripts/motion_sweep_data.py"
 
 
 rule sweep_cell:
     input:
-        code=learner_code(*LEARNERS, extra=("sweeps", "synthetic", "seeding")),
+        data=sweep_cell_data,
+        code=sweep_cell_code,
     output:
         evals="results/sweeps/{sweep}/{cell}/evals.csv",
     log:
@@ -29,7 +57,7 @@ rule sweep_table:
             sweep=wc.sweep,
             cell=list(SWEEP_CELLS[wc.sweep]),
         ),
-        code=pkg("tables", "plots"),
+        code=pkg("report.tables", "report.plots"),
     output:
         csv="results/sweeps/{sweep}/table.csv",
         md="results/sweeps/{sweep}/table.md",
@@ -49,78 +77,6 @@ rule sweep_table:
     params:
         param=lambda wc: SWEEPS[wc.sweep]["param"],
         values=lambda wc: list(SWEEP_CELLS[wc.sweep].values()),
-        dataset=lambda wc: SWEEPS[wc.sweep]["dataset"],
+        dataset=sweep_subject,
     script:
         "../scripts/sweep_table.py"
-
-
-rule motion_sweep_data:
-    input:
-        problems=f"results/motion/seed{MOTION_SEEDS[0]}/problems.npz",
-        library=f"results/motion/seed{MOTION_SEEDS[0]}/library.npz",
-        code=pkg("motion/sweep", *MOTION_CODE),
-    output:
-        data="results/sweeps/{msweep}/{cell}/data.npz",
-        summary="results/sweeps/{msweep}/{cell}/costs_summary.json",
-        timing="results/sweeps/{msweep}/{cell}/costs_timing.json",
-    log:
-        "results/logs/sweeps/{msweep}/{cell}_data.log",
-    benchmark:
-        "results/benchmarks/sweeps/{msweep}/{cell}_data.tsv"
-    wildcard_constraints:
-        cell=r"[a-z_]+~[-0-9.e+]+",
-    conda:
-        ENV_FILE
-    threads: 2
-    params:
-        setup=motion_sweep_data_setup,
-    script:
-        "../scripts/motion_sweep_data.py"
-
-
-rule motion_sweep_cell:
-    input:
-        data="results/sweeps/{msweep}/{cell}/data.npz",
-        code=learner_code(*LEARNERS, extra=("motion/sweep",)),
-    output:
-        evals="results/sweeps/{msweep}/{cell}/evals.csv",
-    log:
-        "results/logs/sweeps/{msweep}/{cell}.log",
-    benchmark:
-        "results/benchmarks/sweeps/{msweep}/{cell}.tsv"
-    wildcard_constraints:
-        cell=r"[a-z_]+~[-0-9.e+]+",
-    conda:
-        ENV_FILE
-    threads: 1
-    params:
-        setup=motion_sweep_fit_setup,
-    script:
-        "../scripts/motion_sweep_cell.py"
-
-
-use rule sweep_table as motion_sweep_table with:
-    input:
-        evals=lambda wc: expand(
-            "results/sweeps/{msweep}/{cell}/evals.csv",
-            msweep=wc.msweep,
-            cell=list(MOTION_SWEEP_CELLS[wc.msweep]),
-        ),
-        code=pkg("tables", "plots"),
-    output:
-        csv="results/sweeps/{msweep}/table.csv",
-        md="results/sweeps/{msweep}/table.md",
-        png=report(
-            "results/sweeps/{msweep}/plot.png",
-            caption="../report/sweep.rst",
-            category="Sweeps",
-        ),
-        pdf="results/sweeps/{msweep}/plot.pdf",
-    log:
-        "results/logs/sweeps/{msweep}/table.log",
-    benchmark:
-        "results/benchmarks/sweeps/{msweep}/table.tsv"
-    params:
-        param=lambda wc: MOTION_SWEEPS[wc.msweep]["param"],
-        values=lambda wc: list(MOTION_SWEEP_CELLS[wc.msweep].values()),
-        dataset=lambda wc: f"the motion study (first {MOTION_SWEEPS[wc.msweep]['n_test']} test problems)",

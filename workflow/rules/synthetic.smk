@@ -3,7 +3,7 @@
 
 rule synthetic_dataset:
     input:
-        code=pkg("synthetic", "seeding"),
+        code=pkg("synthetic.datasets", "seeding"),
     output:
         data=expand("results/synthetic/{{dataset}}/seed{seed}/data.npz", seed=SYN_SEEDS),
     log:

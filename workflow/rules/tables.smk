@@ -10,7 +10,7 @@ rule synthetic_table:
             learner=LEARNERS,
         ),
         paper="workflow/resources/paper_results.csv",
-        code=pkg("tables"),
+        code=pkg("report.tables"),
     output:
         csv=report(
             "results/tables/{table}.csv",
@@ -48,7 +48,7 @@ use rule synthetic_table as motion_table with:
             learner=LEARNERS,
         ),
         paper="workflow/resources/paper_results.csv",
-        code=pkg("tables"),
+        code=pkg("report.tables"),
     output:
         csv=report(
             "results/tables/table3_motion.csv",
@@ -81,17 +81,10 @@ rule speedup:
             seed=MOTION_SEEDS[0],
             learner=LEARNERS,
         ),
-        code=learner_code(*LEARNERS, extra=("motion/report", "plots", "tables")),
+        code=learner_code(*LEARNERS, extra=("motion.speedup",)),
     output:
         csv="results/tables/speedup.csv",
         measured="results/tables/speedup_measured.csv",
-        md="results/tables/speedup.md",
-        png=report(
-            "results/figures/speedup.png",
-            caption="../report/speedup.rst",
-            category="Motion study",
-        ),
-        pdf="results/figures/speedup.pdf",
     log:
         "results/logs/tables/speedup.log",
     benchmark:
@@ -105,6 +98,33 @@ rule speedup:
         nominal_plan_s=MOTION["speedup"]["nominal_plan_s"],
     script:
         "../scripts/speedup.py"
+
+
+rule speedup_report:
+    input:
+        csv="results/tables/speedup.csv",
+        measured="results/tables/speedup_measured.csv",
+        code=pkg("report.motion"),
+    output:
+        md="results/tables/speedup.md",
+        png=report(
+            "results/figures/speedup.png",
+            caption="../report/speedup.rst",
+            category="Motion study",
+        ),
+        pdf="results/figures/speedup.pdf",
+    log:
+        "results/logs/tables/speedup_report.log",
+    benchmark:
+        "results/benchmarks/tables/speedup_report.tsv"
+    conda:
+        ENV_FILE
+    threads: 1
+    params:
+        nominal_adapt_s=MOTION["speedup"]["nominal_adapt_s"],
+        nominal_plan_s=MOTION["speedup"]["nominal_plan_s"],
+    script:
+        "../scripts/speedup_report.py"
 
 
 rule motion_baselines:
@@ -121,12 +141,9 @@ rule motion_baselines:
             seed=MOTION_SEEDS[0],
             learner=LEARNERS,
         ),
-        code=learner_code(
-            *LEARNERS, extra=("baselines", "retrieval", "tables", *MOTION_CODE)
-        ),
+        code=learner_code(*LEARNERS, extra=("extensions.baselines", *MOTION_CODE)),
     output:
         csv="results/tables/table3_baselines.csv",
-        md="results/tables/table3_baselines.md",
         timing="results/tables/table3_baselines_timing.json",
     log:
         "results/logs/tables/table3_baselines.log",
@@ -144,6 +161,24 @@ rule motion_baselines:
         "../scripts/motion_baselines.py"
 
 
+rule motion_baselines_report:
+    input:
+        csv="results/tables/table3_baselines.csv",
+        timing="results/tables/table3_baselines_timing.json",
+        code=pkg("report.extensions"),
+    output:
+        md="results/tables/table3_baselines.md",
+    log:
+        "results/logs/tables/table3_baselines_report.log",
+    benchmark:
+        "results/benchmarks/tables/table3_baselines_report.tsv"
+    conda:
+        ENV_FILE
+    threads: 1
+    script:
+        "../scripts/motion_baselines_report.py"
+
+
 rule motion_topk:
     input:
         data=f"results/motion/seed{MOTION_SEEDS[0]}/data.npz",
@@ -154,17 +189,10 @@ rule motion_topk:
             seed=MOTION_SEEDS[0],
             learner=LEARNERS,
         ),
-        code=learner_code(*LEARNERS, extra=("retrieval", "plots", "tables")),
+        code=learner_code(*LEARNERS, extra=("extensions.retrieval",)),
     output:
         csv="results/tables/topk.csv",
         timing="results/tables/topk_timing.csv",
-        md="results/tables/topk.md",
-        png=report(
-            "results/figures/topk.png",
-            caption="../report/topk.rst",
-            category="Motion study",
-        ),
-        pdf="results/figures/topk.pdf",
     log:
         "results/logs/tables/topk.log",
     benchmark:
@@ -177,3 +205,29 @@ rule motion_topk:
         k_max=MOTION["topk_max"],
     script:
         "../scripts/motion_topk.py"
+
+
+rule motion_topk_report:
+    input:
+        timing="results/tables/topk_timing.csv",
+        code=pkg("report.extensions", "report.plots"),
+    output:
+        md="results/tables/topk.md",
+        png=report(
+            "results/figures/topk.png",
+            caption="../report/topk.rst",
+            category="Motion study",
+        ),
+        pdf="results/figures/topk.pdf",
+    log:
+        "results/logs/tables/topk_report.log",
+    benchmark:
+        "results/benchmarks/tables/topk_report.tsv"
+    conda:
+        ENV_FILE
+    threads: 1
+    params:
+        learners=LEARNERS,
+        k_max=MOTION["topk_max"],
+    script:
+        "../scripts/motion_topk_report.py"

@@ -1,6 +1,8 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: primsel study configuration (config.yaml)
 type: object
+# Unknown keys are rejected at every level (primsel.config_checks.unknown_keys names them).
+additionalProperties: false
 $defs:
   learner_name:
     type: string
@@ -130,6 +132,21 @@ properties:
         minItems: 1
         uniqueItems: true
         items: {type: integer, minimum: 0}
+      domain:
+        type: string
+        enum: [planar_arm, point_disc]
+        default: planar_arm
+        description: "the robot (primsel.motion.domain): planar_arm (parameters under arm) or point_disc (under point_disc)"
+      point_disc:
+        type: object
+        additionalProperties: false
+        description: "the point robot of motion.domain point_disc (every key optional)"
+        properties:
+          start: {type: array, minItems: 2, maxItems: 2, items: {type: number}}
+          goal: {type: array, minItems: 2, maxItems: 2, items: {type: number}}
+          half_width: {type: number, exclusiveMinimum: 0}
+          sigma: {type: number, minimum: 0}
+          taper: {type: integer, minimum: 0}
       arm:
         type: object
         additionalProperties: false

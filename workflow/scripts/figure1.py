@@ -1,10 +1,10 @@
 """Figure 1: the selections of several learners on a 5-primitive 2+1-dimensional dataset."""
 
-from primsel.figure1 import compute_figure1, figure1_panels
 from primsel.io import save_npz
-from primsel.plots import plot_selection_panels
+from primsel.report.plots import plot_selection_panels
 from primsel.runtime import limit_threads, setup_logging
-from primsel.synthetic import SyntheticSpec
+from primsel.synthetic.datasets import SyntheticSpec
+from primsel.synthetic.figure1 import compute_figure1, figure1_panels
 
 log = setup_logging(snakemake.log[0])
 limit_threads(snakemake.threads)

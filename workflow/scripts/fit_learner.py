@@ -1,12 +1,10 @@
 """Fit one learner on every seed of one result group and evaluate it."""
 
-import time
-
-from primsel.evaluation import evaluate
 from primsel.io import load_npz, write_json
-from primsel.learners import make_learner
-from primsel.nearfar import NearFarSplit
 from primsel.runtime import limit_threads, setup_logging
+from primsel.selection import make_learner
+from primsel.selection.evaluation import fit_and_evaluate
+from primsel.selection.nearfar import NearFarSplit
 
 log = setup_logging(snakemake.log[0])
 limit_threads(snakemake.threads)
@@ -23,36 +21,19 @@ files = zip(
     strict=True,
 )
 for i, (seed, data_path, split_path, eval_path, model_path) in enumerate(files, start=1):
-    data = load_npz(data_path)
-    split = NearFarSplit.load(split_path)
     selector = make_learner(learner, **params)
-    t0 = time.perf_counter()
-    selector.fit(data["primitives"], data["train_X"], data["train_cost"], split=split)
-    fit_seconds = time.perf_counter() - t0
-    result = evaluate(
+    result, fit_seconds = fit_and_evaluate(
         selector,
-        data["train_X"],
-        data[snakemake.params.train_cost_key],
-        data["test_X"],
-        data["test_cost"],
+        load_npz(data_path),
+        NearFarSplit.load(split_path),
+        snakemake.params.train_cost_key,
     )
-    result.update(
-        learner=learner,
-        dataset=group,
-        seed=int(seed),
-        params=params,
-        fit_seconds=fit_seconds,
-        fit_report=selector.fit_report_,
-    )
+    result.update(learner=learner, dataset=group, seed=int(seed), params=params)
+    result.update(fit_seconds=fit_seconds, fit_report=selector.fit_report_)
     selector.save(model_path)
     write_json(eval_path, result)
     log.info(
         "[%d/%d] seed %d: train loss %.4f, test loss %.4f, test accuracy %.3f, fit %.2f s",
-        i,
-        len(snakemake.params.seeds),
-        seed,
-        result["train_loss"],
-        result["test_loss"],
-        result["test_accuracy"],
-        fit_seconds,
+        *(i, len(snakemake.params.seeds), seed, result["train_loss"], result["test_loss"]),
+        *(result["test_accuracy"], fit_seconds),
     )

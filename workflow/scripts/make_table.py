@@ -3,13 +3,13 @@
 import pandas as pd
 
 from primsel.io import read_json, write_csv, write_text
-from primsel.runtime import limit_threads, setup_logging
-from primsel.tables import (
+from primsel.report.tables import (
     compare_with_paper,
     comparison_markdown,
     paper_layout_markdown,
     summarise,
 )
+from primsel.runtime import limit_threads, setup_logging
 
 log = setup_logging(snakemake.log[0])
 limit_threads(snakemake.threads)

@@ -7,15 +7,8 @@ training edges, and the test columns beyond the main library) through ``params``
 import numpy as np
 
 from primsel.io import load_npz, save_npz, write_json
-from primsel.motion.problems import unpack_paths
-from primsel.motion.study import (
-    cost_pairs,
-    cost_shard,
-    make_adapt_params,
-    make_arm,
-    pool_problems,
-    shard_ranges,
-)
+from primsel.motion.domain import make_domain
+from primsel.motion.study import cost_pairs, cost_shard, pool_problems, shard_ranges
 from primsel.runtime import limit_threads, setup_logging
 
 log = setup_logging(snakemake.log[0])
@@ -23,12 +16,13 @@ limit_threads(snakemake.threads)
 
 p = snakemake.params
 split, shard = snakemake.wildcards.split, int(snakemake.wildcards.shard)
+domain = make_domain(p.domain)  # the domain's config (primsel.motion.domain.domain_config)
 library = load_npz(snakemake.input.library)
-paths = unpack_paths(library["path_points"], library["path_offsets"])
+paths = domain.unpack_paths(library["path_points"], library["path_offsets"])
 if p.n_library > len(paths):
     raise ValueError(f"library size {p.n_library} exceeds the {len(paths)} planned primitives")
 paths = paths[: p.n_library]
-problems = pool_problems(load_npz(snakemake.input.problems), split)
+problems = pool_problems(load_npz(snakemake.input.problems), split, domain)
 prob, prim = cost_pairs(
     split, p.seed, len(problems), p.n_library, p.edges_per_problem, p.first_test_primitive
 )
@@ -52,8 +46,8 @@ arrays, timing = cost_shard(
     split=split,
     seed=p.seed,
     n_trials=p.n_trials,
-    params=make_adapt_params(p.adapt),
-    arm=make_arm(p.arm),
+    params=domain.adapt_params(p.adapt),
+    domain=domain,
 )
 save_npz(snakemake.output.costs, **arrays)
 write_json(snakemake.output.timing, timing)

@@ -5,7 +5,8 @@ scaling takes other prefixes of the same pool.
 """
 
 from primsel.io import load_npz, read_json, save_npz, write_json
-from primsel.motion.study import build_library, library_prefix, make_arm
+from primsel.motion.domain import make_domain
+from primsel.motion.study import build_library, library_prefix
 from primsel.runtime import limit_threads, setup_logging
 
 log = setup_logging(snakemake.log[0])
@@ -17,7 +18,7 @@ pool, summary, timing = build_library(
     shards,
     load_npz(snakemake.input.problems),
     p.n_pool,
-    make_arm(p.arm),
+    make_domain(p.domain),
     p.resolution,
     timings=[read_json(f) for f in snakemake.input.timings],
 )

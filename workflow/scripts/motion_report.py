@@ -5,8 +5,8 @@ import numpy as np
 from primsel.io import load_npz, write_json, write_text
 from primsel.motion.adaptation import adaptation_diagnostics
 from primsel.motion.problems import unpack_paths
-from primsel.motion.report import adaptation_report_markdown, plot_rate_histogram, split_timings
 from primsel.motion.study import make_adapt_params, make_arm, pool_problems
+from primsel.report.motion import adaptation_report_markdown, plot_rate_histogram, split_timings
 from primsel.runtime import limit_threads, setup_logging
 from primsel.seeding import rng
 

@@ -1,8 +1,8 @@
 """One motion sweep cell's data: adaptation costs at one value of the swept setting."""
 
+from primsel.extensions.adaptation_sweep import motion_cell_data, motion_cell_setup
 from primsel.io import load_npz, save_npz, write_json
 from primsel.motion.study import make_arm
-from primsel.motion.sweep import motion_cell_data, motion_cell_setup
 from primsel.runtime import limit_threads, setup_logging
 
 log = setup_logging(snakemake.log[0])

@@ -1,8 +1,8 @@
 """Near/far split (paper III.D) of every seed's training edges."""
 
 from primsel.io import load_npz, write_json
-from primsel.nearfar import near_far_split
 from primsel.runtime import limit_threads, setup_logging
+from primsel.selection.nearfar import near_far_split
 
 log = setup_logging(snakemake.log[0])
 limit_threads(snakemake.threads)

@@ -2,9 +2,9 @@
 
 import pandas as pd
 
-from primsel.plots import plot_loss_bars
+from primsel.report.plots import plot_loss_bars
+from primsel.report.tables import table_title
 from primsel.runtime import limit_threads, setup_logging
-from primsel.tables import table_title
 
 log = setup_logging(snakemake.log[0])
 limit_threads(snakemake.threads)

@@ -1,20 +1,27 @@
-"""One sweep cell: the synthetic study's learners at one value of the swept parameter."""
+"""One sweep cell, either study: the sweep's learners at one value of the swept parameter."""
 
 import pandas as pd
 
-from primsel.io import write_csv
+from primsel.io import load_npz, write_csv
 from primsel.runtime import limit_threads, setup_logging
-from primsel.sweeps import cell_setup, run_cell
+from primsel.sweeps import cell_setup, evaluate_cell, synthetic_datasets
 
 log = setup_logging(snakemake.log[0])
 limit_threads(snakemake.threads)
 
 s = snakemake.params.setup
-spec, eps, learner_params = cell_setup(
-    s["param"], s["value"], s["spec"], s["eps"], s["learner_params"]
-)
-log.info("%s = %s: spec %s, eps %s", s["param"], s["value"], spec, eps)
-records = run_cell(spec, s["seeds"], eps, learner_params)
+if s["study"] == "synthetic":
+    spec, eps, learner_params = cell_setup(
+        s["param"], s["value"], s["spec"], s["eps"], s["learner_params"]
+    )
+    log.info("%s = %s: spec %s, eps %s", s["param"], s["value"], spec, eps)
+    datasets = synthetic_datasets(spec, s["seeds"])
+    train_cost_key = "train_cost_full"
+else:  # the motion study: the cell's costs were computed by its data job
+    eps, learner_params = s["eps"], s["learner_params"]
+    datasets = [(s["seed"], load_npz(snakemake.input.data[0]))]
+    train_cost_key = "train_cost"
+records = evaluate_cell(datasets, eps, learner_params, train_cost_key)
 df = pd.DataFrame.from_records(records)
 df.insert(0, "value", s["value"])
 df.insert(0, "param", s["param"])

@@ -3,9 +3,9 @@
 import pandas as pd
 
 from primsel.io import write_csv, write_text
-from primsel.plots import plot_sweep
+from primsel.report.plots import plot_sweep
+from primsel.report.tables import LEARNER_LABELS, fmt, markdown_table
 from primsel.runtime import limit_threads, setup_logging
-from primsel.tables import LEARNER_LABELS, fmt, markdown_table
 
 log = setup_logging(snakemake.log[0])
 limit_threads(snakemake.threads)

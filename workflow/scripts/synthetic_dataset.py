@@ -2,7 +2,7 @@
 
 from primsel.io import save_npz
 from primsel.runtime import limit_threads, setup_logging
-from primsel.synthetic import SyntheticSpec, make_synthetic
+from primsel.synthetic.datasets import SyntheticSpec, make_synthetic
 
 log = setup_logging(snakemake.log[0])
 limit_threads(snakemake.threads)

@@ -2,11 +2,15 @@
 
 Modules
 -------
+domain                the seam: the MotionDomain protocol the study uses, make_domain
+planar_arm            the paper's domain: the arm below as a MotionDomain (motion.domain)
+point_robot           a second domain: a point robot among the same discs (not in the paper)
+study                 the pipeline steps the workflow scripts call (domain-agnostic)
 arm                   4-link planar arm, kinematics, exact segment-circle collisions (numba)
-problems              obstacle problems, keyed sampler, grid features, .npz packing
+problems              disc problems, keyed sampler, grid features, .npz packing
 planning              OMPL PRM* library planning with an exact motion validator
-adaptation            the compiled adaptation kernel: failure_rates, adapt_once, diagnostics
-adaptation_reference  the same procedure in plain numpy (test oracle, budget calibration)
+adaptation            package: the compiled adaptation kernel (failure_rates, adapt_once),
+                      its numpy reference (test oracle) and diagnostics (budget calibration)
 rng                   counter-based random numbers identical in numba and numpy
 
 Submodules are imported lazily by the caller (``from primsel.motion.adaptation import ...``)

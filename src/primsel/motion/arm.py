@@ -133,24 +133,86 @@ class Arm:
         return self._lengths
 
     @property
-    def reach(self) -> float:
-        return float(self._lengths.sum())
-
-    @property
     def start_q(self) -> np.ndarray:
+        """The start configuration as a float64 array (4,)."""
         return np.asarray(self.start, dtype=np.float64)
 
     @property
     def goal_q(self) -> np.ndarray:
+        """The goal configuration as a float64 array (4,)."""
         return np.asarray(self.goal, dtype=np.float64)
-
-    def cumulative_reach(self) -> np.ndarray:
-        """Farthest distance from the base any point of link k can be: L0 + ... + Lk."""
-        return np.cumsum(self._lengths)
 
     def joint_positions(self, q: np.ndarray) -> np.ndarray:
         """Forward kinematics, see :func:`joint_positions`."""
         return joint_positions(q, self._lengths)
+
+    # The planning space (primsel.motion.planning.PlanningSpace): what OMPL needs.
+
+    @property
+    def state_dim(self) -> int:
+        """Dimension of the configuration space (the number of joints)."""
+        return N_LINKS
+
+    def state_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper joint limits, arrays (4,) each.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            ``(-joint_limit, ...)`` and ``(joint_limit, ...)``.
+        """
+        return np.full(N_LINKS, -self.joint_limit), np.full(N_LINKS, self.joint_limit)
+
+    def checkers(self, problem, resolution: float):
+        """Validity and motion checkers of ``problem`` for a planner.
+
+        Parameters
+        ----------
+        problem : Problem
+            Anything with ``centres`` (m, 2) and ``radii`` (m,) of circular obstacles.
+        resolution : float
+            Joint-space resolution e of the motion check.
+
+        Returns
+        -------
+        state_free : callable
+            ``state_free(s) -> bool``: True when configuration ``s`` (indexable ``s[0]`` ..
+            ``s[3]``, e.g. an OMPL state) collides with no obstacle.
+        motion_free : callable
+            ``motion_free(s1, s2) -> bool``: True when the straight joint-space motion is
+            free at ``resolution`` (:func:`motion_collides`, the points of :func:`densify`).
+        """
+        tables = (self._lengths, *obstacle_tables(self._lengths, problem.centres, problem.radii))
+        res = float(resolution)
+
+        def state_free(s) -> bool:
+            return not config_collides(s[0], s[1], s[2], s[3], *tables)
+
+        def motion_free(s1, s2) -> bool:
+            return not motion_collides(
+                s1[0], s1[1], s1[2], s1[3], s2[0], s2[1], s2[2], s2[3], res, *tables
+            )
+
+        return state_free, motion_free
+
+    def path_is_valid(self, path: np.ndarray, problem, resolution: float) -> bool:
+        """True when ``path`` densified at ``resolution`` is free in ``problem``.
+
+        Parameters
+        ----------
+        path : numpy.ndarray
+            Waypoint path (m, 4).
+        problem : Problem
+            Anything with ``centres`` and ``radii`` of circular obstacles.
+        resolution : float
+            Joint-space resolution e.
+
+        Returns
+        -------
+        bool
+            :func:`path_is_free` of the path in the problem.
+        """
+        return path_is_free(path, resolution, self._lengths, problem.centres, problem.radii)
 
 
 #: The study's arm (default link lengths, start and goal).
@@ -309,31 +371,6 @@ def n_steps(a0, a1, a2, a3, b0, b1, b2, b3, resolution):
     d = max(max(abs(b0 - a0), abs(b1 - a1)), max(abs(b2 - a2), abs(b3 - a3)))
     k = math.ceil(d / resolution)
     return max(1, int(k))
-
-
-@numba.njit(cache=True)
-def segment_collides(a, b, k, lengths, cx, cy, r2, link_obs, link_cnt):
-    """True when any of the k discretisation points a + (t/k)(b-a), t = 0..k-1, collides."""
-    d0 = b[0] - a[0]
-    d1 = b[1] - a[1]
-    d2 = b[2] - a[2]
-    d3 = b[3] - a[3]
-    for t in range(k):
-        f = t / k
-        if config_collides(
-            a[0] + f * d0,
-            a[1] + f * d1,
-            a[2] + f * d2,
-            a[3] + f * d3,
-            lengths,
-            cx,
-            cy,
-            r2,
-            link_obs,
-            link_cnt,
-        ):
-            return True
-    return False
 
 
 @numba.njit(cache=True)

@@ -4,11 +4,12 @@ Facts about the ``ompl`` 2.0.1 wheel (nanobind bindings) that shape this module:
 
 * A Python ``ob.MotionValidator`` subclass whose ``checkMotion(s1, s2)`` checks the whole edge
   in one compiled call gives far more roadmap vertices per second than a validity callback
-  with OMPL's own discrete motion checking, so edges are checked by
-  :func:`primsel.motion.arm.motion_collides` at the adaptation resolution ``e``.
+  with OMPL's own discrete motion checking, so edges are checked by the planning space's
+  motion checker (for the arm, :func:`primsel.motion.arm.motion_collides` at the adaptation
+  resolution ``e``).
 * Every OMPL object is created inside :func:`plan` and only numpy arrays leave it
   (nanobind prints "leaked ..." at exit otherwise); states allocated from Python are never
-  freed; states are read as ``s[0] .. s[3]``.
+  freed; states are read as ``s[0] .. s[dim - 1]``.
 * ``ompl.util.RNG.setSeed`` is called before any planner object exists, once per problem.
 * A Python ``PlannerTerminationCondition`` passed to ``solve`` deadlocks PRM* (``solve``
   runs a second thread), so ``termination='vertices'`` grows the roadmap in the calling thread
@@ -18,43 +19,75 @@ Facts about the ``ompl`` 2.0.1 wheel (nanobind bindings) that shape this module:
   under an always-terminating condition; we accept it only when it reaches the goal exactly).
   That mode is exactly repeatable; ``termination='time'`` (the paper's) is not.
 
-Every returned path is densified at ``e`` and verified with the project's exact checker; a
-path that fails (possible only after simplification) falls back to the unsimplified roadmap
-path, and if that fails too the problem counts as unsolved.
+Every returned path is verified with the planning space's own path check at ``e``; a path
+that fails (possible only after simplification) falls back to the unsimplified roadmap path,
+and if that fails too the problem counts as unsolved.
+
+The robot enters only through a :class:`PlanningSpace` (state dimension and bounds, start
+and goal, checkers, path verification): the :class:`~primsel.motion.arm.Arm` is one, and
+every :class:`~primsel.motion.domain.MotionDomain` is one.
 """
 
 from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
-from primsel.motion.arm import (
-    DEFAULT_ARM,
-    Arm,
-    config_collides,
-    motion_collides,
-    obstacle_tables,
-    path_is_free,
-)
-from primsel.motion.problems import Problem
-
 #: Default joint-space resolution e: 0.05 rad = 2.9 degrees, below the 5 degree perturbation
-#: std so a perturbed configuration is always re-densified, and a tip displacement of at most
-#: 0.05 rad x 1.0 m reach = 5 cm per step, a fifth of the smallest obstacle diameter.
+#: std so a perturbed configuration is always re-densified. Between neighbouring checked
+#: configurations every joint turns by at most e, and joint j moves the tip by at most e times
+#: the arm's length beyond it, so the tip of the study's arm moves at most
+#: e x (1.0 + 0.75 + 0.5 + 0.25) m = 2.5 e = 12.5 cm per step.
 DEFAULT_RESOLUTION = 0.05
 
 #: planners :func:`plan` can run
 PLANNERS = ("prmstar", "rrtconnect")
 
 
+@runtime_checkable
+class PlanningSpace(Protocol):
+    """What :func:`plan` needs of a robot: a box-bounded real vector space and its checkers.
+
+    Implemented by :class:`primsel.motion.arm.Arm` and by every motion domain
+    (:class:`primsel.motion.domain.MotionDomain`).
+    """
+
+    @property
+    def state_dim(self) -> int:
+        """Dimension of a state (the OMPL ``RealVectorStateSpace`` dimension)."""
+
+    @property
+    def start_q(self) -> np.ndarray:
+        """The fixed start state (state_dim,)."""
+
+    @property
+    def goal_q(self) -> np.ndarray:
+        """The fixed goal state (state_dim,)."""
+
+    def state_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper bounds (state_dim,) each of the state space."""
+
+    def checkers(
+        self, problem: Any, resolution: float
+    ) -> tuple[Callable[[Any], bool], Callable[[Any, Any], bool]]:
+        """``(state_free(s), motion_free(s1, s2))`` of ``problem``; states are indexable
+        ``s[0] .. s[state_dim - 1]`` (OMPL states or arrays); True means collision-free."""
+
+    def path_is_valid(self, path: np.ndarray, problem: Any, resolution: float) -> bool:
+        """True when the waypoint path (m, state_dim) is collision-free in ``problem``."""
+
+
 @dataclass(frozen=True)
 class PlanResult:
     """Outcome of planning one problem.
 
-    ``path`` is the (m, 4) waypoint path (None when unsolved); ``cost`` its joint-space length;
+    ``path`` is the (m, dim) waypoint path (None when unsolved); ``cost`` its length in the
+    state space;
     ``vertices`` the roadmap size; ``seconds`` the wall time in OMPL; ``verified`` whether the
     path passed the exact check at ``e``; ``repaired`` whether simplification had to be dropped.
     """
@@ -70,23 +103,34 @@ class PlanResult:
 
 
 def path_length(path: np.ndarray) -> float:
-    """Euclidean joint-space length of a waypoint path (OMPL's path-length objective)."""
+    """Euclidean state-space length of a waypoint path (OMPL's path-length objective).
+
+    Parameters
+    ----------
+    path : numpy.ndarray
+        Waypoints (m, dim).
+
+    Returns
+    -------
+    float
+        Sum of the Euclidean distances between consecutive waypoints.
+    """
     path = np.asarray(path, dtype=np.float64)
     return float(np.sum(np.sqrt(np.sum(np.diff(path, axis=0) ** 2, axis=1))))
 
 
-def _path_array(path) -> np.ndarray:
+def _path_array(path, dim: int) -> np.ndarray:
     n = path.getStateCount()
-    out = np.empty((n, 4))
+    out = np.empty((n, dim))
     for i in range(n):
         s = path.getState(i)
-        out[i] = (s[0], s[1], s[2], s[3])
+        out[i] = [s[j] for j in range(dim)]
     return out
 
 
 def plan(
-    problem: Problem,
-    arm: Arm = DEFAULT_ARM,
+    problem: Any,
+    space: PlanningSpace | None = None,
     *,
     seed: int = 0,
     termination: str = "time",
@@ -96,17 +140,40 @@ def plan(
     simplify: bool = True,
     planner: str = "prmstar",
 ) -> PlanResult:
-    """Plan start -> goal for ``problem`` with PRM* (or RRTConnect) and return numpy-only results.
+    """Plan start -> goal for ``problem`` with PRM* (or RRTConnect); numpy-only results.
 
-    ``planner="rrtconnect"`` runs OMPL's RRTConnect to its first solution (capped by
-    ``time_limit_s``) with the same validity and motion checking, simplification and
-    verification; its ``vertices`` is the number of states on the unsimplified path.
+    Parameters
+    ----------
+    problem : object
+        A problem of ``space`` (handed to its checkers and path check only).
+    space : PlanningSpace, optional
+        The robot: a :class:`~primsel.motion.domain.MotionDomain` or an
+        :class:`~primsel.motion.arm.Arm`; None means the study's default arm.
+    seed : int
+        OMPL seed (``RNG.setSeed(seed % (2^31 - 1) + 1)`` before the planner exists).
+    termination : {"time", "vertices"}
+        ``"time"`` runs ``solve(time_limit_s)`` (the paper's 1 s cutoff; PRM* keeps
+        improving until the limit). ``"vertices"`` grows the roadmap to exactly
+        ``n_vertices`` vertices (start and goal included): same seed, same path, on any
+        machine load.
+    time_limit_s : float
+        Planning time (``"time"``; for RRTConnect a cap).
+    n_vertices : int
+        Roadmap size for ``"vertices"`` (>= 3).
+    resolution : float
+        Resolution e of the motion checker and of the path verification.
+    simplify : bool
+        Apply OMPL's vertex reduction and shortcutting (all new edges go through the same
+        motion validator), then verify.
+    planner : {"prmstar", "rrtconnect"}
+        ``"rrtconnect"`` runs OMPL's RRTConnect to its first solution (capped by
+        ``time_limit_s``) with the same checking, simplification and verification; its
+        ``vertices`` is the number of states on the unsimplified path.
 
-    termination='time' runs ``solve(time_limit_s)`` (the paper's 1 s cutoff; PRM* keeps
-    improving until the limit). termination='vertices' grows the roadmap to exactly
-    ``n_vertices`` vertices (start and goal included): same seed, same path, on any machine
-    load. ``simplify`` applies OMPL's vertex reduction and shortcutting (all new edges go
-    through the same motion validator), then the result is verified.
+    Returns
+    -------
+    PlanResult
+        The verified path (end points set exactly to the space's start and goal) or None.
     """
     import ompl.base as ob
     import ompl.geometric as og
@@ -125,58 +192,44 @@ def plan(
     if not resolution > 0:
         raise ValueError(f"resolution must be positive, got {resolution}")
 
-    lengths = arm.lengths
-    cx, cy, r2, link_obs, link_cnt = obstacle_tables(lengths, problem.centres, problem.radii)
+    if space is None:
+        from primsel.motion.arm import DEFAULT_ARM
+
+        space = DEFAULT_ARM
+    dim = int(space.state_dim)
     res = float(resolution)
-    start_q, goal_q = arm.start_q, arm.goal_q
-    if config_collides(*start_q, lengths, cx, cy, r2, link_obs, link_cnt) or config_collides(
-        *goal_q, lengths, cx, cy, r2, link_obs, link_cnt
-    ):
+    state_free, motion_free = space.checkers(problem, res)
+    start_q = np.asarray(space.start_q, dtype=np.float64)
+    goal_q = np.asarray(space.goal_q, dtype=np.float64)
+    if not state_free(start_q) or not state_free(goal_q):
         return PlanResult(None, math.nan, 0, 0.0, False, False, False, "invalid start or goal")
 
     ou.setLogLevel(ou.LOG_NONE)
     ou.RNG.setSeed(int(seed) % (2**31 - 1) + 1)  # OMPL seeds must be positive 32-bit
 
-    space = ob.RealVectorStateSpace(4)
-    bounds = ob.RealVectorBounds(4)
-    bounds.setLow(-arm.joint_limit)
-    bounds.setHigh(arm.joint_limit)
-    space.setBounds(bounds)
-    si = ob.SpaceInformation(space)
-
-    def state_valid(s) -> bool:
-        return not config_collides(s[0], s[1], s[2], s[3], lengths, cx, cy, r2, link_obs, link_cnt)
+    ompl_space = ob.RealVectorStateSpace(dim)
+    bounds = ob.RealVectorBounds(dim)
+    low, high = space.state_bounds()
+    for j in range(dim):
+        bounds.setLow(j, float(low[j]))
+        bounds.setHigh(j, float(high[j]))
+    ompl_space.setBounds(bounds)
+    si = ob.SpaceInformation(ompl_space)
 
     class ExactMotionValidator(ob.MotionValidator):
-        """Checks a whole edge at resolution e in one compiled call."""
+        """Checks a whole edge with the space's motion checker (one call per edge)."""
 
         def checkMotion(self, s1, s2):  # noqa: N802 (OMPL's name)
-            return not motion_collides(
-                s1[0],
-                s1[1],
-                s1[2],
-                s1[3],
-                s2[0],
-                s2[1],
-                s2[2],
-                s2[3],
-                res,
-                lengths,
-                cx,
-                cy,
-                r2,
-                link_obs,
-                link_cnt,
-            )
+            return motion_free(s1, s2)
 
-    si.setStateValidityChecker(state_valid)
+    si.setStateValidityChecker(state_free)
     validator = ExactMotionValidator(si)
     si.setMotionValidator(validator)
     si.setup()
 
-    start = space.allocState()
-    goal = space.allocState()
-    for j in range(4):
+    start = ompl_space.allocState()
+    goal = ompl_space.allocState()
+    for j in range(dim):
         start[j] = float(start_q[j])
         goal[j] = float(goal_q[j])
     pdef = ob.ProblemDefinition(si)
@@ -209,7 +262,7 @@ def plan(
         return PlanResult(None, math.nan, vertices, seconds, False, False, False, "unsolved")
 
     og_path = pdef.getSolutionPath()
-    raw = _path_array(og_path)
+    raw = _path_array(og_path, dim)
     if not is_prm:
         vertices = raw.shape[0]
     candidates = []
@@ -217,35 +270,14 @@ def plan(
         simplifier = og.PathSimplifier(si)
         simplifier.reduceVertices(og_path)
         simplifier.partialShortcutPath(og_path)
-        candidates.append((_path_array(og_path), False))
+        candidates.append((_path_array(og_path, dim), False))
     candidates.append((raw, simplify))
     for path, repaired in candidates:
         # the end points must be the exact fixed start and goal for every stored path
         path[0] = start_q
         path[-1] = goal_q
-        if path_is_free(path, res, lengths, problem.centres, problem.radii):
+        if space.path_is_valid(path, problem, res):
             return PlanResult(
                 path, path_length(path), vertices, seconds, True, True, repaired, "solved"
             )
     return PlanResult(None, math.nan, vertices, seconds, False, False, False, "failed verification")
-
-
-def roadmap_growth(
-    problem: Problem,
-    arm: Arm = DEFAULT_ARM,
-    *,
-    seed: int = 0,
-    time_limit_s: float = 1.0,
-    resolution: float = DEFAULT_RESOLUTION,
-) -> dict:
-    """Vertices and path cost after ``time_limit_s`` of PRM* (for benchmarks)."""
-    r = plan(
-        problem,
-        arm,
-        seed=seed,
-        termination="time",
-        time_limit_s=time_limit_s,
-        resolution=resolution,
-        simplify=False,
-    )
-    return {"vertices": r.vertices, "seconds": r.seconds, "cost": r.cost, "solved": r.solved}

@@ -1,14 +1,16 @@
-"""Motion problems: circular obstacles around the arm, their sampler, features and storage.
+"""Disc problems: circular obstacles in the plane, their sampler, features and storage.
 
-A problem is its obstacle set (the start and goal configurations are fixed by the
-:class:`~primsel.motion.arm.Arm`). Problems are drawn from
-``primsel.seeding.rng(seed, pool, problem_id)``, so a problem depends only on
-(seed, pool name, id) and never on which job draws it or in what order.
+A problem is its obstacle set (the start and goal are fixed by the robot: the
+:class:`~primsel.motion.arm.Arm`, or the point of :mod:`primsel.motion.point_robot`).
+Problems are drawn from ``primsel.seeding.rng(seed, pool, problem_id)``
+(:func:`draw_discs`), so a problem depends only on (seed, pool name, id) and never on which
+job draws it or in what order. Both motion domains share these problems, their grid
+features and their ``.npz`` packing.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -94,29 +96,34 @@ class ProblemSampler:
         )
 
     def sample(self, seed: int, pool: str, problem_id: int) -> Problem:
-        """The problem ``problem_id`` of pool ``pool`` under ``seed`` (deterministic)."""
-        if problem_id < 0:
-            raise ValueError(f"problem_id must be non-negative, got {problem_id}")
-        g = keyed_rng(int(seed), str(pool), int(problem_id))
-        m = int(g.integers(self.min_obstacles, self.max_obstacles + 1))
-        centres = np.zeros((m, 2))
-        radii = np.zeros(m)
-        rejected = 0
-        for j in range(m):
-            for _ in range(self.max_redraws):
-                c = g.uniform(-self.box, self.box, size=2)
-                r = float(g.uniform(self.min_radius, self.max_radius))
-                if not self._touches_start_or_goal(c, r):
-                    break
-                rejected += 1
-            else:
-                raise RuntimeError(
-                    f"could not place obstacle {j} of problem {problem_id} "
-                    f"clear of start and goal in {self.max_redraws} draws"
-                )
-            centres[j] = c
-            radii[j] = r
-        return Problem(centres, radii, n_rejected=rejected)
+        """The problem ``problem_id`` of pool ``pool`` under ``seed`` (deterministic).
+
+        Parameters
+        ----------
+        seed : int
+            The study's seed.
+        pool : str
+            The stream name of the pool ("library", "train", "test").
+        problem_id : int
+            The problem's index in its pool (>= 0).
+
+        Returns
+        -------
+        Problem
+            See :func:`draw_discs`; obstacles touching the arm at start or goal are redrawn.
+        """
+        return draw_discs(
+            seed,
+            pool,
+            problem_id,
+            blocked=self._touches_start_or_goal,
+            min_obstacles=self.min_obstacles,
+            max_obstacles=self.max_obstacles,
+            box=self.box,
+            min_radius=self.min_radius,
+            max_radius=self.max_radius,
+            max_redraws=self.max_redraws,
+        )
 
     def sample_many(self, seed: int, pool: str, problem_ids: Sequence[int]) -> list[Problem]:
         return [self.sample(seed, pool, int(i)) for i in problem_ids]
@@ -124,6 +131,64 @@ class ProblemSampler:
     def grid(self, n: int = 10) -> np.ndarray:
         """The feature grid vertices (n*n, 2) over the task-space box, row-major in y then x."""
         return feature_grid(self.box, n)
+
+
+def draw_discs(
+    seed: int,
+    pool: str,
+    problem_id: int,
+    *,
+    blocked: Callable[[np.ndarray, float], bool],
+    min_obstacles: int = 1,
+    max_obstacles: int = 8,
+    box: float = 1.2,
+    min_radius: float = 0.05,
+    max_radius: float = 0.25,
+    max_redraws: int = 10_000,
+) -> Problem:
+    """Draw one disc problem from ``primsel.seeding.rng(seed, pool, problem_id)``.
+
+    The obstacle count is uniform in ``{min_obstacles, ..., max_obstacles}``; each obstacle's
+    centre is uniform in ``[-box, box]^2`` and its radius uniform in
+    ``[min_radius, max_radius]``; an obstacle for which ``blocked(centre, radius)`` holds
+    (it touches the robot at its start or goal) is redrawn, at most ``max_redraws`` times.
+
+    Parameters
+    ----------
+    seed, pool, problem_id : int, str, int
+        The key of the problem's generator (``problem_id >= 0``).
+    blocked : callable
+        ``blocked(centre (2,), radius) -> bool``: True for an obstacle that must be redrawn.
+    min_obstacles, max_obstacles, box, min_radius, max_radius, max_redraws
+        The distribution, see above.
+
+    Returns
+    -------
+    Problem
+        The obstacles, with ``n_rejected`` the number of redrawn obstacles.
+    """
+    if problem_id < 0:
+        raise ValueError(f"problem_id must be non-negative, got {problem_id}")
+    g = keyed_rng(int(seed), str(pool), int(problem_id))
+    m = int(g.integers(min_obstacles, max_obstacles + 1))
+    centres = np.zeros((m, 2))
+    radii = np.zeros(m)
+    rejected = 0
+    for j in range(m):
+        for _ in range(max_redraws):
+            c = g.uniform(-box, box, size=2)
+            r = float(g.uniform(min_radius, max_radius))
+            if not blocked(c, r):
+                break
+            rejected += 1
+        else:
+            raise RuntimeError(
+                f"could not place obstacle {j} of problem {problem_id} "
+                f"clear of start and goal in {max_redraws} draws"
+            )
+        centres[j] = c
+        radii[j] = r
+    return Problem(centres, radii, n_rejected=rejected)
 
 
 def feature_grid(box: float = 1.2, n: int = 10) -> np.ndarray:
@@ -205,18 +270,30 @@ def unpack_problems(
     ]
 
 
-def pack_paths(paths: Sequence[np.ndarray | None]) -> dict[str, np.ndarray]:
-    """Ragged (m_i, 4) paths as ``path_points`` (sum m_i, 4) + ``path_offsets`` (n+1,).
+def pack_paths(paths: Sequence[np.ndarray | None], dim: int = 4) -> dict[str, np.ndarray]:
+    """Ragged (m_i, dim) paths as ``path_points`` (sum m_i, dim) + ``path_offsets`` (n+1,).
 
-    ``None`` (an unsolved problem) is stored as an empty path.
+    Parameters
+    ----------
+    paths : sequence of numpy.ndarray or None
+        Waypoint paths of ``dim``-dimensional states; ``None`` (an unsolved problem) is
+        stored as an empty path.
+    dim : int
+        State dimension (4 for the planar arm).
+
+    Returns
+    -------
+    dict
+        ``path_points`` (float64) and ``path_offsets`` (int64): path i is
+        ``path_points[path_offsets[i]:path_offsets[i + 1]]``.
     """
-    arrays = [np.zeros((0, 4)) if p is None else np.asarray(p, dtype=np.float64) for p in paths]
+    arrays = [np.zeros((0, dim)) if p is None else np.asarray(p, dtype=np.float64) for p in paths]
     for i, a in enumerate(arrays):
-        if a.ndim != 2 or a.shape[1] != 4:
-            raise ValueError(f"path {i} must have shape (m, 4), got {a.shape}")
+        if a.ndim != 2 or a.shape[1] != dim:
+            raise ValueError(f"path {i} must have shape (m, {dim}), got {a.shape}")
     offsets = np.zeros(len(arrays) + 1, dtype=np.int64)
     offsets[1:] = np.cumsum([a.shape[0] for a in arrays])
-    points = np.concatenate(arrays) if arrays else np.zeros((0, 4))
+    points = np.concatenate(arrays) if arrays else np.zeros((0, dim))
     return {"path_points": points, "path_offsets": offsets}
 
 

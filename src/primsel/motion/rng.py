@@ -49,13 +49,6 @@ def _mix64_impl(z):
 mix64 = numba.njit(cache=True, inline="always")(_mix64_impl)
 
 
-def mix64_np(z: np.ndarray) -> np.ndarray:
-    """numpy version of :func:`mix64` (wrapping uint64 arithmetic)."""
-    z = np.asarray(z, dtype=np.uint64)
-    with np.errstate(over="ignore"):
-        return _mix64_impl(z)
-
-
 @numba.njit(cache=True, inline="always")
 def combine(key, value):
     """Fold one non-negative integer into a key (order matters)."""

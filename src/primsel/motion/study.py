@@ -3,6 +3,11 @@
 Pools: ``library`` candidates (planned; the first ``n_library`` solved, in id order, form
 the library), ``train`` and ``test`` problems.  Every draw is keyed by (seed, pool, id) and
 every plan by (seed, "plan", candidate id), so shard and core counts never change a number.
+
+The robot is a :class:`~primsel.motion.domain.MotionDomain` (``motion.domain``, made by
+:func:`~primsel.motion.domain.make_domain`); these functions use nothing else of it.
+Functions taking a ``domain`` also accept an :class:`~primsel.motion.arm.Arm` (the planar
+arm domain of that arm), for callers written against the arm.
 """
 
 from __future__ import annotations
@@ -11,22 +16,15 @@ import logging
 import math
 import time
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
-from primsel.motion.adaptation import AdaptParams, failure_rates
-from primsel.motion.arm import Arm, path_is_free
+from primsel.motion.domain import MotionDomain, as_domain
+
+# The arm's config helpers, kept here for the arm-only scripts that import them from this module.
+from primsel.motion.planar_arm import make_adapt_params, make_arm, make_sampler  # noqa: F401
 from primsel.motion.planning import plan
-from primsel.motion.problems import (
-    Problem,
-    ProblemSampler,
-    feature_grid,
-    features,
-    pack_paths,
-    pack_problems,
-    unpack_paths,
-    unpack_problems,
-)
 from primsel.seeding import derive_seed, rng
 
 log = logging.getLogger(__name__)
@@ -34,65 +32,70 @@ log = logging.getLogger(__name__)
 POOLS = ("library", "train", "test")
 #: stream names of the adaptation random numbers per cost split
 COST_STREAMS = {"train": "adapt-train", "test": "adapt-test"}
+#: packed arrays of a library file that are not per primitive (the ragged paths)
+PATH_KEYS = ("path_points", "path_offsets")
 
 
-def make_arm(arm_cfg: dict) -> Arm:
-    return Arm(
-        link_lengths=tuple(arm_cfg["link_lengths"]),
-        start=tuple(arm_cfg["start"]),
-        goal=tuple(arm_cfg["goal"]),
-    )
-
-
-def make_sampler(arm: Arm, problems_cfg: dict) -> ProblemSampler:
-    return ProblemSampler(
-        arm=arm,
-        min_obstacles=problems_cfg["min_obstacles"],
-        max_obstacles=problems_cfg["max_obstacles"],
-        box=problems_cfg["box"],
-        min_radius=problems_cfg["min_radius"],
-        max_radius=problems_cfg["max_radius"],
-    )
-
-
-def make_adapt_params(adapt_cfg: dict) -> AdaptParams:
-    keys = ("resolution", "sigma_deg", "taper", "merge_gap", "max_rounds", "length_cap")
-    return AdaptParams(**{k: adapt_cfg[k] for k in keys}, time_limit_s=adapt_cfg["time_limit_s"])
+def _packed(arrays: dict, prefix: str) -> dict:
+    """The arrays of ``arrays`` named ``{prefix}{key}``, by ``key``."""
+    return {k[len(prefix) :]: v for k, v in arrays.items() if k.startswith(prefix)}
 
 
 # --------------------------------------------------------------------------- problems
 
 
-def sample_pools(sampler: ProblemSampler, seed: int, sizes: dict[str, int], grid_n: int) -> dict:
-    """Problems and features of every pool, as arrays for ``problems.npz``.
+def sample_pools(domain: MotionDomain, seed: int, sizes: dict[str, int]) -> tuple[dict, dict]:
+    """Problems and features of every pool, as arrays for ``problems.npz``, and a summary.
 
-    Keys ``{pool}_centres``, ``{pool}_radii``, ``{pool}_counts``, ``{pool}_n_rejected``,
-    ``{pool}_X`` (features) for pool in library (candidates), train, test; plus ``grid``.
+    Parameters
+    ----------
+    domain : MotionDomain
+        With problem settings (it samples and computes features).
+    seed : int
+        The study's seed.
+    sizes : dict
+        Pool name (the sampling stream) -> number of problems.
+
+    Returns
+    -------
+    arrays : dict
+        ``grid``, then per pool ``{pool}_{key}`` for the keys of ``domain.pack_problems``
+        and ``{pool}_X`` (features).
+    summary : dict
+        Per pool ``n_problems`` and ``domain.problem_summary``.
     """
-    grid = feature_grid(sampler.box, grid_n)
-    out: dict[str, np.ndarray] = {"grid": grid}
+    out: dict[str, np.ndarray] = {"grid": domain.feature_grid()}
+    summary = {}
     for pool, n in sizes.items():
-        problems = sampler.sample_many(seed, pool, range(n))
-        for key, arr in pack_problems(problems).items():
+        problems = domain.sample_many(seed, pool, range(n))
+        for key, arr in domain.pack_problems(problems).items():
             out[f"{pool}_{key}"] = arr
-        out[f"{pool}_X"] = features(problems, grid)
-        log.info(
-            "pool %s: %d problems, %d obstacles, %d rejected draws (touching start/goal)",
-            pool,
-            n,
-            int(out[f"{pool}_counts"].sum()),
-            int(out[f"{pool}_n_rejected"].sum()),
-        )
-    return out
+        out[f"{pool}_X"] = domain.features(problems)
+        summary[pool] = {"n_problems": int(n), **domain.problem_summary(problems)}
+        log.info("pool %s: %s", pool, summary[pool])
+    return out, summary
 
 
-def pool_problems(arrays: dict, pool: str) -> list[Problem]:
-    return unpack_problems(
-        arrays[f"{pool}_centres"],
-        arrays[f"{pool}_radii"],
-        arrays[f"{pool}_counts"],
-        arrays[f"{pool}_n_rejected"],
-    )
+def pool_problems(arrays: dict, pool: str, domain: Any = None) -> list:
+    """The problems of pool ``pool`` of a ``problems.npz`` file.
+
+    Parameters
+    ----------
+    arrays : dict
+        The file's arrays.
+    pool : str
+        "library" (candidates), "train" or "test".
+    domain : MotionDomain, Arm or None
+        The domain that packed them (None: the default arm).
+
+    Returns
+    -------
+    list
+        ``domain.unpack_problems`` of the pool's arrays.
+    """
+    packed = _packed(arrays, f"{pool}_")
+    packed.pop("X", None)
+    return as_domain(domain).unpack_problems(packed)
 
 
 def shard_ranges(n: int, n_shards: int) -> list[range]:
@@ -107,24 +110,45 @@ STATUS_CODES = {"solved": 0, "unsolved": 1, "invalid start or goal": 2, "failed 
 
 
 def plan_shard(
-    problems: Sequence[Problem],
+    problems: Sequence,
     ids: Sequence[int],
-    arm: Arm,
+    domain: MotionDomain,
     seed: int,
     planning_cfg: dict,
     resolution: float,
 ) -> tuple[dict[str, np.ndarray], dict]:
     """Plan candidate problems ``ids``: arrays for a planning shard file, and its timings.
 
-    Wall times are returned apart so that the shard file is identical between runs (with
-    ``termination: vertices``).
+    Parameters
+    ----------
+    problems : sequence
+        All candidate problems (``ids`` index them).
+    ids : sequence of int
+        The shard's candidates.
+    domain : MotionDomain
+        The robot (:func:`primsel.motion.planning.plan` plans in it).
+    seed : int
+        The study's seed; candidate i is planned with ``derive_seed(seed, "plan", i)``.
+    planning_cfg : dict
+        ``termination``, ``time_limit_s``, ``n_vertices``, ``simplify``.
+    resolution : float
+        Resolution e of the motion checks and the verification.
+
+    Returns
+    -------
+    arrays : dict
+        ``ids``, ``solved``, ``cost``, ``vertices``, ``repaired``, ``status`` and the packed
+        paths (identical between runs with ``termination: vertices``).
+    timing : dict
+        Wall times, kept apart for that reason.
     """
+    domain = as_domain(domain)
     results = []
     t0 = time.perf_counter()
     for n_done, i in enumerate(ids, start=1):
         res = plan(
             problems[i],
-            arm,
+            domain,
             seed=derive_seed(seed, "plan", int(i)),
             termination=planning_cfg["termination"],
             time_limit_s=planning_cfg["time_limit_s"],
@@ -153,7 +177,7 @@ def plan_shard(
         "vertices": np.array([r.vertices for r in results], dtype=np.int64),
         "repaired": np.array([r.repaired for r in results], dtype=bool),
         "status": np.array([STATUS_CODES.get(r.status, 1) for r in results], dtype=np.int64),
-        **pack_paths([r.path if s else None for r, s in zip(results, solved, strict=True)]),
+        **domain.pack_paths([r.path if s else None for r, s in zip(results, solved, strict=True)]),
     }, timing
 
 
@@ -161,22 +185,44 @@ def build_library(
     shards: Sequence[dict],
     problems_arrays: dict,
     n_library: int,
-    arm: Arm,
+    domain: MotionDomain,
     resolution: float,
     timings: Sequence[dict] = (),
 ) -> tuple[dict, dict, dict]:
     """The first ``n_library`` solved candidates (in id order).
 
-    Returns the library arrays, a summary of counts, and the planning timings (from the
-    shards' ``timings``; kept apart because wall times differ between runs).
+    Parameters
+    ----------
+    shards : sequence of dict
+        The planning shard files (together: every candidate id once).
+    problems_arrays : dict
+        ``problems.npz``.
+    n_library : int
+        Primitives to keep.
+    domain : MotionDomain
+        Unpacks the candidates and verifies every kept path at ``resolution``.
+    resolution : float
+        Resolution e of the verification.
+    timings : sequence of dict
+        The shards' timing records.
+
+    Returns
+    -------
+    library : dict
+        ``candidate_ids``, ``X``, ``problem_{key}`` (packed problems), packed paths.
+    summary : dict
+        Counts of the planning outcomes.
+    timing : dict
+        Mean planning wall times (apart: they differ between runs).
     """
+    domain = as_domain(domain)
     ids = np.concatenate([s["ids"] for s in shards])
     order = np.argsort(ids, kind="stable")
     ids = ids[order]
     if not np.array_equal(ids, np.arange(ids.size)):
         raise ValueError("planning shards do not cover the candidate ids exactly once")
     solved = np.concatenate([s["solved"] for s in shards])[order]
-    paths = [p for s in shards for p in unpack_paths(s["path_points"], s["path_offsets"])]
+    paths = [p for s in shards for p in domain.unpack_paths(s["path_points"], s["path_offsets"])]
     paths = [paths[k] for k in order]
     cols = {
         k: np.concatenate([s[k] for s in shards])[order]
@@ -188,18 +234,17 @@ def build_library(
             f"only {chosen.size} of {ids.size} candidate problems were solved, but the library "
             f"needs {n_library}: raise motion.pools.library_candidates or the planning time"
         )
-    candidates = pool_problems(problems_arrays, "library")
+    candidates = pool_problems(problems_arrays, "library", domain)
     lib_problems = [candidates[i] for i in chosen]
     lib_paths = [paths[i] for i in chosen]
     for i, path in zip(chosen, lib_paths, strict=True):
-        prob = candidates[i]
-        if not path_is_free(path, resolution, arm.lengths, prob.centres, prob.radii):
+        if not domain.path_is_valid(path, candidates[i], resolution):
             raise AssertionError(f"stored path of candidate {i} is not collision-free at e")
     library = {
         "candidate_ids": chosen.astype(np.int64),
         "X": problems_arrays["library_X"][chosen],
-        **{f"problem_{k}": v for k, v in pack_problems(lib_problems).items()},
-        **pack_paths(lib_paths),
+        **{f"problem_{k}": v for k, v in domain.pack_problems(lib_problems).items()},
+        **domain.pack_paths(lib_paths),
     }
     status_names = {v: k for k, v in STATUS_CODES.items()}
     considered = slice(0, int(chosen[-1]) + 1)  # the candidates up to the last one needed
@@ -228,39 +273,48 @@ def build_library(
     return library, summary, timing
 
 
-#: Per-primitive arrays of a library file (``library.npz`` / ``pool.npz``), first axis.
-LIBRARY_ROW_KEYS = (
-    "candidate_ids",
-    "X",
-    "problem_centres",
-    "problem_radii",
-    "problem_counts",
-    "problem_n_rejected",
-)
-
-
 def library_prefix(library: dict, n: int) -> dict:
     """The first ``n`` primitives of a library file (the pool's prefix is a smaller library).
 
-    Padded obstacle arrays keep their width; the packed paths are re-cut at ``n``.
+    Parameters
+    ----------
+    library : dict
+        A library file's arrays: per-primitive arrays (first axis K) and the packed paths.
+    n : int
+        1 <= n <= K.
+
+    Returns
+    -------
+    dict
+        Every per-primitive array cut to its first ``n`` rows (padded problem arrays keep
+        their width), then ``path_offsets`` and ``path_points`` re-cut at ``n``.
     """
     k = int(np.asarray(library["X"]).shape[0])
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 1 <= n <= k:
         raise ValueError(f"a prefix of a {k}-primitive library needs 1 <= n <= {k}, got {n!r}")
-    out = {key: np.asarray(library[key])[:n].copy() for key in LIBRARY_ROW_KEYS}
+    out = {key: np.asarray(v)[:n].copy() for key, v in library.items() if key not in PATH_KEYS}
     offsets = np.asarray(library["path_offsets"])[: n + 1].copy()
     out["path_offsets"] = offsets
     out["path_points"] = np.asarray(library["path_points"])[: offsets[-1]].copy()
     return out
 
 
-def library_problems(library: dict) -> list[Problem]:
-    return unpack_problems(
-        library["problem_centres"],
-        library["problem_radii"],
-        library["problem_counts"],
-        library["problem_n_rejected"],
-    )
+def library_problems(library: dict, domain: Any = None) -> list:
+    """The problems of a library file's primitives.
+
+    Parameters
+    ----------
+    library : dict
+        The file's arrays (``problem_{key}``).
+    domain : MotionDomain, Arm or None
+        The domain that packed them (None: the default arm).
+
+    Returns
+    -------
+    list
+        ``domain.unpack_problems`` of the ``problem_`` arrays.
+    """
+    return as_domain(domain).unpack_problems(_packed(library, "problem_"))
 
 
 # --------------------------------------------------------------------------- costs
@@ -300,18 +354,51 @@ def cost_pairs(
 
 def cost_shard(
     paths: Sequence[np.ndarray],
-    problems: Sequence[Problem],
+    problems: Sequence,
     pair_problem: np.ndarray,
     pair_primitive: np.ndarray,
     *,
     split: str,
     seed: int,
     n_trials: int,
-    params: AdaptParams,
-    arm: Arm,
+    params: Any,
+    domain: Any = None,
+    arm: Any = None,
 ) -> tuple[dict, dict]:
-    """Failure rates of a shard of pairs: arrays for the shard file and timing stats."""
-    rates, st = failure_rates(
+    """Failure rates of a shard of pairs: arrays for the shard file and timing stats.
+
+    Parameters
+    ----------
+    paths : sequence of numpy.ndarray
+        The library's paths (primitive ids index them).
+    problems : sequence
+        The split's problems (problem ids index them).
+    pair_problem, pair_primitive : numpy.ndarray
+        The shard's pairs.
+    split : {"train", "test"}
+        Selects the random-number stream (:data:`COST_STREAMS`).
+    seed : int
+        The study's seed.
+    n_trials : int
+        Trials per pair.
+    params : object
+        ``domain.adapt_params`` of the ``motion.adapt`` section.
+    domain : MotionDomain or Arm, optional
+        The robot (None: ``arm``, else the default arm).
+    arm : Arm, optional
+        The planar arm, for callers written against it; give ``domain`` or ``arm``.
+
+    Returns
+    -------
+    arrays : dict
+        Per pair: ids, ``rate``, ``colliding``, ``endpoint_collisions``, ``cap_hits``,
+        ``mean_rounds``, ``mean_checks``.
+    timing : dict
+        Pair, trial and check counts and wall times.
+    """
+    if domain is not None and arm is not None:
+        raise ValueError("give domain or arm, not both")
+    rates, st = as_domain(arm if domain is None else domain).failure_rates(
         paths,
         problems,
         pair_problem,
@@ -320,7 +407,6 @@ def cost_shard(
         seed=seed,
         stream=COST_STREAMS[split],
         params=params,
-        arm=arm,
     )
     arrays = {
         "pair_problem": np.asarray(pair_problem, dtype=np.int64),
@@ -388,7 +474,9 @@ def assemble_data(
         "primitive_path_offsets": library["path_offsets"],
         "grid": problems_arrays["grid"],
     }
-    for key in ("centres", "radii", "counts"):
+    # the packed problems, without the sampler's bookkeeping (n_rejected)
+    problem_keys = [k for k in _packed(library, "problem_") if k != "n_rejected"]
+    for key in problem_keys:
         out[f"primitive_{key}"] = library[f"problem_{key}"]
     summary = {}
     for split, shards in (("train", train_shards), ("test", test_shards)):
@@ -399,7 +487,7 @@ def assemble_data(
         out[f"{split}_cost"] = m["cost"]
         out[f"{split}_mean_checks"] = m["mean_checks"]
         out[f"{split}_colliding"] = m["colliding"]
-        for key in ("centres", "radii", "counts"):
+        for key in problem_keys:
             out[f"{split}_{key}"] = problems_arrays[f"{split}_{key}"]
         known = ~np.isnan(m["cost"])
         if split == "test" and not known.all():

@@ -1,0 +1,210 @@
+"""The package's own import graph, read from its source without importing anything.
+
+The workflow lists, as inputs of every job, the files of the package modules the job runs,
+so that editing a module reruns exactly the jobs that execute it (Snakemake tracks only the
+script named in ``script:``). The list is the transitive closure of a module's ``primsel``
+imports, found here from the source text, so it cannot drift from the code. The same graph
+backs the structural tests (no import cycles).
+
+Package ``__init__`` modules count as a dependency only when they are imported by name
+(``from primsel.selection import make_learner``), not as parents of a submodule: they hold
+re-exports, and counting them would make every learner depend on every other.
+"""
+
+from __future__ import annotations
+
+import ast
+from functools import cache
+from pathlib import Path
+
+PACKAGE_DIR = Path(__file__).resolve().parent
+PACKAGE = "primsel"
+
+
+def module_name(path: Path) -> str:
+    """Dotted name of a package file (``.../primsel/motion/arm.py`` -> ``primsel.motion.arm``).
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        A ``.py`` file under the package folder (an ``__init__.py`` names its package).
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    ValueError
+        If ``path`` is not under the package's parent folder.
+    """
+    rel = path.resolve().relative_to(PACKAGE_DIR.parent).with_suffix("")
+    parts = list(rel.parts)
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
+
+
+def module_path(name: str) -> Path:
+    """Source file of a dotted module name of the package; ``ValueError`` if there is none.
+
+    Parameters
+    ----------
+    name : str
+        ``primsel`` or a dotted name below it.
+
+    Returns
+    -------
+    pathlib.Path
+        ``<name>.py``, or the package's ``__init__.py``.
+
+    Raises
+    ------
+    ValueError
+        If ``name`` is outside the package or names no file.
+    """
+    if name != PACKAGE and not name.startswith(PACKAGE + "."):
+        raise ValueError(f"{name!r} is not a module of {PACKAGE}")
+    base = PACKAGE_DIR.parent.joinpath(*name.split("."))
+    for candidate in (base.with_suffix(".py"), base / "__init__.py"):
+        if candidate.is_file():
+            return candidate
+    raise ValueError(f"no module {name!r} under {PACKAGE_DIR}")
+
+
+def all_modules() -> list[str]:
+    """Every module of the package, sorted."""
+    return sorted(module_name(p) for p in PACKAGE_DIR.rglob("*.py"))
+
+
+def _is_module(name: str) -> bool:
+    try:
+        module_path(name)
+    except ValueError:
+        return False
+    return True
+
+
+@cache
+def direct_imports(name: str) -> frozenset[str]:
+    """Package modules that ``name`` imports anywhere in its source (functions included).
+
+    Parameters
+    ----------
+    name : str
+        A module of the package.
+
+    Returns
+    -------
+    frozenset of str
+        Dotted names of the imported package modules, ``name`` itself excluded; for
+        ``from primsel.x import y`` the submodule ``primsel.x.y`` if it exists and
+        ``primsel.x`` when some imported name is not a submodule.
+    """
+    path = module_path(name)
+    tree = ast.parse(path.read_text(), filename=str(path))
+    is_pkg = path.name == "__init__.py"
+    found: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            found.update(a.name for a in node.names if a.name.split(".")[0] == PACKAGE)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:  # relative import
+                anchor = name.split(".")
+                anchor = anchor if is_pkg else anchor[:-1]
+                anchor = anchor[: len(anchor) - (node.level - 1)]
+                base = ".".join(anchor + ([node.module] if node.module else []))
+            else:
+                base = node.module or ""
+            if base.split(".")[0] != PACKAGE:
+                continue
+            # ``from primsel.x import y``: y is a submodule or a name defined in x.
+            subs = [f"{base}.{a.name}" for a in node.names if _is_module(f"{base}.{a.name}")]
+            found.update(subs)
+            if len(subs) < len(node.names):
+                found.add(base)
+    return frozenset(m for m in found if _is_module(m) and m != name)
+
+
+def closure(*names: str) -> list[str]:
+    """The given modules and every package module they import, transitively; sorted.
+
+    Parameters
+    ----------
+    *names : str
+        Dotted module names of the package.
+
+    Returns
+    -------
+    list of str
+
+    Raises
+    ------
+    ValueError
+        Naming the first module reached that does not exist.
+    """
+    seen: set[str] = set()
+    stack = list(names)
+    while stack:
+        m = stack.pop()
+        if m in seen:
+            continue
+        module_path(m)  # fails with the name if there is no such module
+        seen.add(m)
+        stack.extend(direct_imports(m) - seen)
+    return sorted(seen)
+
+
+def module_files(*names: str) -> list[str]:
+    """Source files of ``closure(*names)``, as strings (workflow inputs).
+
+    Parameters
+    ----------
+    *names : str
+        Dotted module names of the package.
+
+    Returns
+    -------
+    list of str
+        Absolute file paths, in the sorted order of the module names.
+    """
+    return [str(module_path(m)) for m in closure(*names)]
+
+
+def import_cycles() -> list[list[str]]:
+    """Strongly connected groups of more than one module in the package's import graph."""
+    graph = {m: sorted(direct_imports(m)) for m in all_modules()}
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    on_stack: set[str] = set()
+    stack: list[str] = []
+    groups: list[list[str]] = []
+    counter = 0
+
+    def visit(v: str) -> None:  # Tarjan's algorithm
+        nonlocal counter
+        index[v] = low[v] = counter
+        counter += 1
+        stack.append(v)
+        on_stack.add(v)
+        for w in graph[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on_stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            group = []
+            while True:
+                w = stack.pop()
+                on_stack.discard(w)
+                group.append(w)
+                if w == v:
+                    break
+            if len(group) > 1 or v in graph[v]:
+                groups.append(sorted(group))
+
+    for v in graph:
+        if v not in index:
+            visit(v)
+    return groups

@@ -1,0 +1,193 @@
+"""Sweeps of the motion study's adaptation settings (not from the paper): a cell's data.
+
+Each value of the swept parameter recomputes the adaptation costs, so a cell runs on the
+first ``n_train`` training and ``n_test`` test problems of the study (the costs are the
+expensive part) against the study's library; :func:`primsel.sweeps.evaluate_cell` then fits
+and evaluates the sweep's learners. Pairs are drawn and seeded exactly as in the study
+(:func:`primsel.motion.study.cost_pairs`, random numbers keyed by problem, primitive and
+trial), so the cell at the study's own value reproduces the study's costs on those problems.
+
+Sweepable: the adaptation settings ``max_rounds`` (the budget), ``sigma_deg``, ``taper``,
+``merge_gap``, ``length_cap``; ``n_trials`` (trials per pair); ``edges_per_problem`` (|D|).
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+
+from primsel.config_checks import MOTION_INTEGER_PARAMS
+from primsel.motion.arm import Arm
+from primsel.motion.problems import unpack_paths
+from primsel.motion.study import (
+    assemble_data,
+    cost_pairs,
+    cost_shard,
+    make_adapt_params,
+    pool_problems,
+)
+
+log = logging.getLogger(__name__)
+
+ADAPT_PARAMS = ("max_rounds", "sigma_deg", "taper", "merge_gap", "length_cap")
+MOTION_SWEEPABLE = (*ADAPT_PARAMS, "n_trials", "edges_per_problem")
+INTEGER_PARAMS = MOTION_INTEGER_PARAMS
+_PROBLEM_KEYS = ("centres", "radii", "counts", "n_rejected", "X")
+
+
+def motion_cell_setup(
+    param: str, value, adapt: dict, n_trials: int, edges_per_problem: int
+) -> tuple[dict, int, int]:
+    """(adapt settings, n_trials, edges_per_problem) of one cell: the study's, param = value.
+
+    Parameters
+    ----------
+    param : str
+        One of :data:`MOTION_SWEEPABLE`.
+    value : float or int
+        The cell's value; cast to int for :data:`INTEGER_PARAMS`.
+    adapt : dict
+        The study's adaptation settings (``motion.adapt``; not modified).
+    n_trials : int
+        The study's trials per pair.
+    edges_per_problem : int
+        The study's edges per training problem (|D| / n_train).
+
+    Returns
+    -------
+    adapt : dict
+        A copy of ``adapt``, with ``param`` set when it is an adaptation setting.
+    n_trials : int
+    edges_per_problem : int
+
+    Raises
+    ------
+    ValueError
+        If ``param`` is not sweepable, or an integer parameter gets a non-integral value.
+    """
+    if param not in MOTION_SWEEPABLE:
+        raise ValueError(
+            f"unknown motion sweep parameter {param!r}; allowed: {', '.join(MOTION_SWEEPABLE)}"
+        )
+    if param in INTEGER_PARAMS:
+        if float(value) != int(value):
+            raise ValueError(f"{param} takes integers, got {value!r}")
+        value = int(value)
+    adapt = dict(adapt)
+    if param in ADAPT_PARAMS:
+        adapt[param] = value
+    elif param == "n_trials":
+        n_trials = value
+    else:
+        edges_per_problem = value
+    return adapt, int(n_trials), int(edges_per_problem)
+
+
+def first_problems(problems_arrays: dict, n_train: int, n_test: int) -> dict:
+    """The study's problem arrays cut to the first ``n_train`` / ``n_test`` problems.
+
+    Parameters
+    ----------
+    problems_arrays : dict of arrays
+        The study's ``problems.npz`` (``grid`` and, per split, the packed ``centres``,
+        ``radii``, ``counts``, ``n_rejected`` and features ``X``).
+    n_train, n_test : int
+        Number of leading problems kept per split.
+
+    Returns
+    -------
+    dict of arrays
+        ``grid`` and the ``train_*`` / ``test_*`` arrays above, cut (the library pool's
+        arrays are dropped).
+
+    Raises
+    ------
+    ValueError
+        If a count is outside [1, the split's size].
+    """
+    out = {"grid": problems_arrays["grid"]}
+    for split, n in (("train", n_train), ("test", n_test)):
+        have = problems_arrays[f"{split}_X"].shape[0]
+        if not 1 <= n <= have:
+            raise ValueError(f"n_{split} must lie in [1, {have}], got {n}")
+        for key in _PROBLEM_KEYS:
+            out[f"{split}_{key}"] = problems_arrays[f"{split}_{key}"][:n]
+    return out
+
+
+def motion_cell_data(
+    problems_arrays: dict,
+    library: dict,
+    *,
+    adapt: dict,
+    n_trials: int,
+    edges_per_problem: int,
+    n_train: int,
+    n_test: int,
+    seed: int,
+    arm: Arm,
+) -> tuple[dict, dict, dict]:
+    """The cell's ``data.npz`` arrays, their cost summary, and the cost timings (wall times).
+
+    Parameters
+    ----------
+    problems_arrays : dict of arrays
+        The study's ``problems.npz``.
+    library : dict of arrays
+        The study's library file (packed paths ``path_points`` / ``path_offsets``, its
+        features ``X`` and problems).
+    adapt : dict
+        Adaptation settings of the cell (see :func:`motion_cell_setup`).
+    n_trials : int
+        Adaptation trials per (problem, primitive) pair.
+    edges_per_problem : int
+        Primitives paired with each training problem.
+    n_train, n_test : int
+        Leading problems of each split used (see :func:`first_problems`).
+    seed : int
+        The study's seed (pairs and trials are keyed by it as in the study).
+    arm : Arm
+        The robot.
+
+    Returns
+    -------
+    data : dict of arrays
+        :func:`primsel.motion.study.assemble_data`'s arrays (failure rates in [0, 1] as
+        costs, NaN off the training pairs; the test costs are complete).
+    summary : dict
+        Per-split cost summary.
+    timing : dict
+        Per-split timing records of the cost computation (wall times, not reproducible).
+    """
+    arrays = first_problems(problems_arrays, n_train, n_test)
+    paths = unpack_paths(library["path_points"], library["path_offsets"])
+    params = make_adapt_params(adapt)
+    shards, timing = {}, {}
+    for split in ("train", "test"):
+        problems = pool_problems(arrays, split)
+        prob, prim = cost_pairs(split, seed, len(problems), len(paths), edges_per_problem)
+        shards[split], timing[split] = cost_shard(
+            paths,
+            problems,
+            prob,
+            prim,
+            split=split,
+            seed=seed,
+            n_trials=n_trials,
+            params=params,
+            arm=arm,
+        )
+        log.info(
+            "%s: %d pairs x %d trials evaluated in %.1f s (mean rate %.3f)",
+            split,
+            prob.size,
+            n_trials,
+            timing[split]["seconds"],
+            float(np.mean(shards[split]["rate"])),
+        )
+    data, summary = assemble_data(arrays, library, [shards["train"]], [shards["test"]])
+    return data, summary, timing
+
+
+__all__ = ["MOTION_SWEEPABLE", "first_problems", "motion_cell_data", "motion_cell_setup"]

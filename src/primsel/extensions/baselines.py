@@ -1,0 +1,76 @@
+"""Table III beside the selectors a user would pick instead (not from the paper).
+
+The paper's learners keep the losses of their own evaluation; NCA is fitted here on the
+same split; Lightning-style retrieval and the full scan select by collision counting. Every
+row carries the selection time per single query (a measurement, kept apart).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from primsel.extensions.collision_count import select_for_test_problems
+from primsel.extensions.scaling import selection_time_per_query
+from primsel.motion.arm import Arm
+from primsel.selection.evaluation import adaptation_loss, selection_row
+from primsel.selection.registry import label, make_selector
+
+LOSS_COLUMNS = ("train_loss", "test_loss", "test_accuracy", "test_selected_cost")
+
+
+def baseline_rows(
+    data: dict,
+    split,
+    learners: dict,
+    baseline_params: dict[str, dict],
+    arm: Arm,
+    repeats: int = 3,
+) -> tuple[list[dict], dict[str, float]]:
+    """Rows of the baselines table and the median selection time of every method.
+
+    Parameters
+    ----------
+    data : dict of arrays
+        The motion study's ``data.npz``.
+    split : NearFarSplit
+        Its near/far split (NCA is fitted on it).
+    learners : dict
+        Learner name -> (its ``eval.json`` dict, its fitted selector), in table order.
+    baseline_params : dict
+        Constructor parameters of ``nca_global``, ``lightning`` and ``fullscan``.
+    arm : Arm
+        The robot, for the collision-count selectors.
+    repeats : int
+        Repeats of the selection-time measurement.
+
+    Returns
+    -------
+    rows : list of dict
+        method, label, from_paper and the loss columns (train loss NaN where a method has
+        no training selection).
+    seconds : dict
+        Method -> median selection time per single query (s).
+    """
+    X, cost = data["test_X"], data["test_cost"]
+    rows, seconds = [], {}
+    for name, (ev, selector) in learners.items():
+        rows.append({"method": name, "label": label(name), "from_paper": True})
+        rows[-1].update({c: ev[c] for c in LOSS_COLUMNS})
+        seconds[name] = selection_time_per_query(selector, X, repeats)["single_median_s"]
+    nca = make_selector("nca_global", **baseline_params["nca_global"])
+    nca.fit(data["primitives"], data["train_X"], data["train_cost"], split=split)
+    train = adaptation_loss(data["train_cost"], nca.select(data["train_X"]))["loss"]
+    rows.append(
+        {"method": "nca_global", "label": label("nca_global"), "from_paper": False}
+        | {"train_loss": train, **selection_row(cost, nca.select(X))}
+    )
+    seconds["nca_global"] = selection_time_per_query(nca, X, repeats)["single_median_s"]
+    for name in ("lightning", "fullscan"):
+        selector = make_selector(name, **baseline_params[name])
+        idx, _, secs = select_for_test_problems(selector, data, arm)
+        rows.append(
+            {"method": name, "label": label(name), "from_paper": False}
+            | {"train_loss": float("nan"), **selection_row(cost, idx)}
+        )
+        seconds[name] = float(np.median(secs))
+    return rows, seconds

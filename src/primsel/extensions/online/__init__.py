@@ -1,0 +1,52 @@
+"""The measured online pipeline: select, adapt once, plan from scratch on failure.
+
+Not in the paper.  The paper's five-fold speedup is a formula with nominal times (0.1 s per
+adaptation, 1 s per plan); this package runs the pipeline and times every stage per problem
+(docs/online.md):
+
+1. **select** a primitive (one query, wall time of the call);
+2. **adapt** it once (:func:`primsel.motion.adaptation.adapt_once`: one trial with the
+   study's round budget, ``AdaptParams``);
+3. on failure, **plan from scratch** with :func:`primsel.motion.planning.plan` (PRM* for
+   ``plan_time_s``, the paper's baseline, or RRTConnect to its first solution).
+
+Modules
+-------
+pipeline  the selection adapters and the run loops (:func:`run_online`, and
+          :func:`run_planner_baseline` for planning the same problems from scratch)
+stats     the summary statistics of the runs, with paired bootstrap intervals
+study     one method on a motion study's data (:func:`run_method`, a workflow job)
+
+The Markdown and the figure of the results are in :mod:`primsel.report.online`.
+"""
+
+from primsel.extensions.online.pipeline import (
+    PLANNERS,
+    make_select_fn,
+    plan_seed,
+    run_online,
+    run_planner_baseline,
+)
+from primsel.extensions.online.stats import (
+    SUMMARY_SETS,
+    online_rows,
+    online_summary,
+    speedup_interval,
+    summarize,
+)
+from primsel.extensions.online.study import run_method, study_inputs
+
+__all__ = [
+    "PLANNERS",
+    "SUMMARY_SETS",
+    "make_select_fn",
+    "online_rows",
+    "online_summary",
+    "plan_seed",
+    "run_method",
+    "run_online",
+    "run_planner_baseline",
+    "speedup_interval",
+    "study_inputs",
+    "summarize",
+]

@@ -1,0 +1,473 @@
+"""The online pipeline's run loops: select -> adapt once -> plan from scratch on failure.
+
+Readings and choices:
+
+* Random numbers: the adaptation trial is keyed by (seed, ``stream``, problem id, primitive
+  id, ``trial``); the default stream ``"online"`` differs from the cost streams, so the
+  online attempt is a fresh trial, not one of the 100 that estimated the failure rates.
+  The planners are seeded per problem with ``derive_seed(seed, "online-plan", problem id)``
+  (:func:`plan_seed`), the same in the fallback and in the baseline, so a fallback plan *is*
+  the baseline plan of that problem (up to PRM*'s timing nondeterminism).
+* Times are wall clock (``time.perf_counter``) around each stage, including its Python
+  overhead; one untimed warm-up per run loads the numba kernels and OMPL first, so no
+  problem pays for compilation or imports.
+* Selection is a callable ``select(i) -> primitive index`` (``i`` = position in
+  ``problems``), so feature-space selectors and collision-count selectors (which need the
+  geometry) run through the same loop; :func:`make_select_fn` builds it.
+* Planners: :func:`primsel.motion.planning.plan` with ``planner="prmstar"`` (for
+  ``plan_time_s``, or to a fixed roadmap size) or ``planner="rrtconnect"`` (stopped at the
+  first solution, ``time_limit_s`` only a cap); both simplify and verify the path exactly
+  at e.
+
+Every OMPL object stays inside :func:`~primsel.motion.planning.plan`; only numpy arrays and
+dicts leave.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from primsel.extensions.collision_count import CollisionCountSelector
+from primsel.motion.adaptation import DEFAULT_PARAMS, AdaptParams, adapt_once
+from primsel.motion.arm import DEFAULT_ARM, Arm
+from primsel.motion.planning import (
+    DEFAULT_RESOLUTION,
+    PLANNERS,
+    PlanResult,
+    path_length,
+    plan,
+)
+from primsel.motion.problems import Problem
+from primsel.seeding import derive_seed
+from primsel.selection.simple import RandomSelector
+
+# --------------------------------------------------------------------------- planners
+
+
+def plan_seed(seed: int, problem_id: int) -> int:
+    """The planner seed of a problem, shared by the fallback and the from-scratch baseline.
+
+    Parameters
+    ----------
+    seed : int
+        The run's seed.
+    problem_id : int
+        The problem's stable id.
+
+    Returns
+    -------
+    int
+        ``derive_seed(seed, "online-plan", problem_id)`` reduced below 2**31 - 1 (OMPL's
+        seed range).
+    """
+    return derive_seed(int(seed), "online-plan", int(problem_id)) % (2**31 - 1)
+
+
+def _run_planner(
+    name: str,
+    problem: Problem,
+    arm: Arm,
+    seed: int,
+    time_limit_s: float,
+    resolution: float,
+    n_vertices: int | None = None,
+) -> PlanResult:
+    """``plan`` with planner ``name``: for ``time_limit_s`` (RRTConnect: a cap), or PRM* to
+    ``n_vertices`` roadmap vertices when given."""
+    return plan(
+        problem,
+        arm,
+        seed=seed,
+        termination="time" if n_vertices is None else "vertices",
+        time_limit_s=time_limit_s,
+        n_vertices=n_vertices or 3,
+        resolution=resolution,
+        planner=name,
+    )
+
+
+def _warm_planner(name: str, arm: Arm, resolution: float) -> None:
+    """Import OMPL and run the planner once on an empty problem (untimed)."""
+    empty = Problem(np.zeros((0, 2)), np.zeros(0))
+    if name == "prmstar":
+        plan(empty, arm, termination="vertices", n_vertices=3, resolution=resolution)
+    else:
+        plan(empty, arm, time_limit_s=0.05, resolution=resolution, planner=name)
+
+
+# --------------------------------------------------------------------------- inputs
+
+
+def _check_problems(problems, problem_ids) -> tuple[list[Problem], np.ndarray]:
+    problems = list(problems)
+    if not problems:
+        raise ValueError("need at least one problem")
+    for i, p in enumerate(problems):
+        if not isinstance(p, Problem):
+            raise TypeError(f"problems[{i}] is a {type(p).__name__}, not a Problem")
+    if problem_ids is None:
+        ids = np.arange(len(problems), dtype=np.int64)
+    else:
+        ids = np.asarray(problem_ids)
+        if ids.shape != (len(problems),):
+            raise ValueError(f"problem_ids must have shape ({len(problems)},), got {ids.shape}")
+        if not np.issubdtype(ids.dtype, np.integer) or np.any(ids < 0):
+            raise ValueError("problem_ids must be non-negative integers")
+        ids = ids.astype(np.int64)
+    return problems, ids
+
+
+def _check_planner(name, allow_none: bool = False) -> str | None:
+    if name is None and allow_none:
+        return None
+    if name not in PLANNERS:
+        allowed = PLANNERS + ((None,) if allow_none else ())
+        raise ValueError(f"planner must be one of {allowed}, got {name!r}")
+    return name
+
+
+# --------------------------------------------------------------------------- selection
+
+
+def make_select_fn(
+    selector,
+    *,
+    X=None,
+    paths: Sequence[np.ndarray] | None = None,
+    problems: Sequence[Problem] | None = None,
+    arm: Arm = DEFAULT_ARM,
+    query_ids=None,
+) -> Callable[[int], int]:
+    """A ``select(i) -> primitive index`` callable for the i-th online problem.
+
+    Parameters
+    ----------
+    selector : selector or callable
+        * a :class:`~primsel.selection.base.PrimitiveSelector` (anything with
+          ``select(X)`` taking features): ``select(i)`` runs ``selector.select(X[i:i+1])``,
+          one query as online (a global metric queries its k-d tree);
+        * a :class:`~primsel.extensions.collision_count.CollisionCountSelector`
+          (Lightning, full scan): its :meth:`prepare` densifies the library and makes
+          Lightning's candidate draws here, outside any timing, as ``select_problems``
+          does; ``select(i)`` is then the timed part of ``select_problems`` for problem i
+          (obstacle tables, invalid-state counts, argmin), with the same result;
+        * the ``random`` learner: its draw depends only on the number of queries (one
+          query always gets the same primitive), so the selection of all of ``X`` is
+          drawn once here, as in the study's evaluation, and ``select(i)`` returns its
+          i-th entry;
+        * a plain callable ``select(i) -> index``, returned unchanged.
+    X : (n, d) array, optional
+        The problems' features (feature-space selectors).
+    paths : sequence of (m_j, 4) arrays, optional
+        The library's waypoint paths (collision-count selectors).
+    problems : sequence of Problem, optional
+        The online problems (collision-count selectors).
+    arm : Arm
+        The arm (collision-count selectors).
+    query_ids : sequence of int, optional
+        The problems' stable ids, keying Lightning's candidate draw (default 0..n-1).
+
+    Returns
+    -------
+    callable
+        ``select(i) -> int``, the library index chosen for problem ``i``.
+    """
+    if isinstance(selector, CollisionCountSelector):
+        if paths is None or problems is None:
+            raise ValueError("a collision-count selector needs paths and problems")
+        query = selector.prepare(paths, problems, arm, query_ids)
+
+        def select_cc(i: int) -> int:
+            return query(i)[0]
+
+        return select_cc
+    if hasattr(selector, "select"):
+        if X is None:
+            raise ValueError("a feature-space selector needs the features X")
+        X = np.asarray(X, dtype=np.float64)
+        if X.ndim != 2:
+            raise ValueError(f"X must be (n, d), got shape {X.shape}")
+        if isinstance(selector, RandomSelector):
+            # RandomSelector's draw depends only on the number of queries, so one query at
+            # a time would give the same primitive for every problem; draw for the whole
+            # set once (the study's evaluation does the same) and hand out its entries.
+            drawn = np.asarray(selector.select(X), dtype=np.int64)
+
+            def select_random(i: int) -> int:
+                return int(drawn[i])
+
+            return select_random
+
+        def select_feat(i: int) -> int:
+            return int(selector.select(X[i : i + 1])[0])
+
+        return select_feat
+    if callable(selector):
+        return selector
+    raise TypeError(
+        "selector must be a PrimitiveSelector, a CollisionCountSelector or a callable "
+        f"select(i) -> index, got {type(selector).__name__}"
+    )
+
+
+# --------------------------------------------------------------------------- pipeline
+
+
+def run_online(
+    selector,
+    problems: Sequence[Problem],
+    problem_ids=None,
+    X=None,
+    paths: Sequence[np.ndarray | None] | None = None,
+    arm: Arm = DEFAULT_ARM,
+    *,
+    adapt_params: AdaptParams = DEFAULT_PARAMS,
+    plan_time_s: float = 1.0,
+    seed: int = 0,
+    fallback: str | None = "prmstar",
+    stream: str = "online",
+    trial: int = 0,
+    warmup: bool = True,
+    return_paths: bool = False,
+    progress: Callable[[int, dict], None] | None = None,
+    fallback_vertices: int | None = None,
+) -> dict:
+    """Run select -> adapt once -> (on failure) plan from scratch on every problem.
+
+    Parameters
+    ----------
+    selector : selector or callable
+        A selector object or a callable ``select(i)``; an object is wrapped by
+        :func:`make_select_fn` with ``X``, ``paths``, ``problems``, ``arm`` and
+        ``problem_ids``.
+    problems : sequence of n Problem
+        The online problems.
+    problem_ids : (n,) int array, optional
+        Their stable ids, keying the adaptation and planner random numbers (default 0..n-1).
+    X : (n, d) array, optional
+        Their features (feature-space selectors).
+    paths : sequence of (m_j, 4) arrays
+        The library's waypoint paths (index = primitive id).
+    arm : Arm
+        The arm.
+    adapt_params : AdaptParams
+        The adaptation's settings (its round budget and resolution e).
+    plan_time_s : float
+        The PRM* fallback's time, or RRTConnect's cap.
+    seed : int
+        Seed of the adaptation trial and (through :func:`plan_seed`) of the planner.
+    fallback : {"prmstar", "rrtconnect", None}
+        The planner run when the adaptation fails; None: failures stay failures.
+    stream, trial : str, int
+        The adaptation trial's random-number key (with seed, problem and primitive id).
+    warmup : bool
+        Call ``select(0)``, one adaptation on an empty problem and the fallback planner
+        once, untimed, before the loop.
+    return_paths : bool
+        Also return the final paths.
+    progress : callable, optional
+        ``progress(done, out)``, called after each problem (untimed) with the number of
+        problems done and the arrays filled so far, e.g. to log.
+    fallback_vertices : int, optional
+        Stop the PRM* fallback at this roadmap size instead of after ``plan_time_s``
+        (repeatable whatever the machine's speed; the tests use it).
+
+    Returns
+    -------
+    dict of (n,) arrays
+        ``problem_id``, ``selected``, ``select_s``, ``adapt_s``, ``adapt_success``,
+        ``adapt_rounds``, ``adapt_checks``, ``fallback_ran``, ``fallback_success``,
+        ``fallback_s`` (wall time of the planner call, 0 when it did not run),
+        ``fallback_solve_s`` (time inside OMPL's solve), ``total_s`` (sum of the stages),
+        ``success`` (a verified path came out), ``path_length`` (joint-space length of the
+        final path, NaN without one); with ``return_paths`` also ``paths``, a list of the
+        final (m, 4) paths (None without one).
+    """
+    if fallback_vertices is not None and (
+        isinstance(fallback_vertices, bool)
+        or not isinstance(fallback_vertices, (int, np.integer))
+        or fallback_vertices < 3
+    ):
+        raise ValueError(f"fallback_vertices must be an integer >= 3, got {fallback_vertices!r}")
+    if not isinstance(adapt_params, AdaptParams):
+        raise TypeError("adapt_params must be an AdaptParams")
+    if not isinstance(arm, Arm):
+        raise TypeError(f"arm must be a primsel.motion.arm.Arm, got {type(arm).__name__}")
+    if not plan_time_s > 0:
+        raise ValueError(f"plan_time_s must be positive, got {plan_time_s}")
+    fallback = _check_planner(fallback, allow_none=True)
+    problems, ids = _check_problems(problems, problem_ids)
+    if paths is None or isinstance(paths, np.ndarray) or len(paths) == 0:
+        raise ValueError("paths must be a non-empty sequence of library waypoint paths")
+    paths = list(paths)
+    n = len(problems)
+    if X is not None and np.shape(X)[0] != n:
+        raise ValueError(f"X has {np.shape(X)[0]} rows for {n} problems")
+    select = make_select_fn(selector, X=X, paths=paths, problems=problems, arm=arm, query_ids=ids)
+    res = adapt_params.resolution
+
+    if warmup:
+        select(0)
+        some = next((p for p in paths if p is not None), None)
+        if some is None:
+            raise ValueError("every library path is None")
+        adapt_once(some, Problem(np.zeros((0, 2)), np.zeros(0)), params=adapt_params, arm=arm)
+        if fallback is not None:
+            _warm_planner(fallback, arm, res)
+
+    out = {
+        "problem_id": ids.copy(),
+        "selected": np.zeros(n, dtype=np.int64),
+        "select_s": np.zeros(n),
+        "adapt_s": np.zeros(n),
+        "adapt_success": np.zeros(n, dtype=bool),
+        "adapt_rounds": np.zeros(n, dtype=np.int64),
+        "adapt_checks": np.zeros(n, dtype=np.int64),
+        "fallback_ran": np.zeros(n, dtype=bool),
+        "fallback_success": np.zeros(n, dtype=bool),
+        "fallback_s": np.zeros(n),
+        "fallback_solve_s": np.zeros(n),
+        "total_s": np.zeros(n),
+        "success": np.zeros(n, dtype=bool),
+        "path_length": np.full(n, np.nan),
+    }
+    final: list[np.ndarray | None] = [None] * n
+    for i, problem in enumerate(problems):
+        t0 = time.perf_counter()
+        j = select(i)
+        t1 = time.perf_counter()
+        if isinstance(j, bool) or not isinstance(j, (int, np.integer)):
+            raise TypeError(f"select({i}) returned {j!r}, not a primitive index")
+        if not 0 <= j < len(paths) or paths[j] is None:
+            raise ValueError(f"select({i}) returned {j}, which is not a library path")
+        ok, adapted, rounds, checks = adapt_once(
+            paths[j],
+            problem,
+            seed=seed,
+            stream=stream,
+            problem_id=int(ids[i]),
+            primitive_id=int(j),
+            trial=trial,
+            params=adapt_params,
+            arm=arm,
+        )
+        t2 = time.perf_counter()
+        out["selected"][i] = j
+        out["select_s"][i] = t1 - t0
+        out["adapt_s"][i] = t2 - t1
+        out["adapt_success"][i] = ok
+        out["adapt_rounds"][i] = rounds
+        out["adapt_checks"][i] = checks
+        if ok:
+            out["success"][i] = True
+            out["path_length"][i] = path_length(adapted)
+            final[i] = adapted
+        elif fallback is not None:
+            r = _run_planner(
+                fallback,
+                problem,
+                arm,
+                plan_seed(seed, ids[i]),
+                plan_time_s,
+                res,
+                fallback_vertices if fallback == "prmstar" else None,
+            )
+            out["fallback_s"][i] = time.perf_counter() - t2
+            out["fallback_ran"][i] = True
+            out["fallback_solve_s"][i] = r.seconds
+            out["fallback_success"][i] = r.solved
+            if r.solved:
+                out["success"][i] = True
+                out["path_length"][i] = r.cost
+                final[i] = r.path
+        out["total_s"][i] = out["select_s"][i] + out["adapt_s"][i] + out["fallback_s"][i]
+        if progress is not None:
+            progress(i + 1, out)
+    if return_paths:
+        out["paths"] = final
+    return out
+
+
+def run_planner_baseline(
+    problems: Sequence[Problem],
+    arm: Arm = DEFAULT_ARM,
+    planner: str = "prmstar",
+    time_limit_s: float = 1.0,
+    seed: int = 0,
+    *,
+    problem_ids=None,
+    resolution: float = DEFAULT_RESOLUTION,
+    warmup: bool = True,
+    progress: Callable[[int, dict], None] | None = None,
+) -> dict[str, np.ndarray]:
+    """Plan every problem from scratch, seeded as the online fallback (:func:`plan_seed`).
+
+    Parameters
+    ----------
+    problems : sequence of n Problem
+        The problems.
+    arm : Arm
+        The arm.
+    planner : {"prmstar", "rrtconnect"}
+        PRM* for ``time_limit_s`` (the paper's baseline, 1 s) or RRTConnect to its first
+        solution.
+    time_limit_s : float
+        PRM*'s time, or RRTConnect's cap.
+    seed : int
+        The run's seed.
+    problem_ids : (n,) int array, optional
+        The problems' stable ids, keying the planner seeds (default 0..n-1).
+    resolution : float
+        The joint-space resolution e of the motion checks and the verification.
+    warmup : bool
+        Run the planner once on an empty problem, untimed, before the loop.
+    progress : callable, optional
+        ``progress(done, out)`` as in :func:`run_online`.
+
+    Returns
+    -------
+    dict of (n,) arrays
+        ``problem_id``, ``total_s`` (wall time of the whole call: set-up, solve,
+        simplification, verification), ``solve_s`` (inside OMPL's solve), ``success``,
+        ``path_length`` (NaN when unsolved), ``vertices``.
+    """
+    planner = _check_planner(planner)
+    if not isinstance(arm, Arm):
+        raise TypeError(f"arm must be a primsel.motion.arm.Arm, got {type(arm).__name__}")
+    if not time_limit_s > 0:
+        raise ValueError(f"time_limit_s must be positive, got {time_limit_s}")
+    problems, ids = _check_problems(problems, problem_ids)
+    n = len(problems)
+    if warmup:
+        _warm_planner(planner, arm, resolution)
+    out = {
+        "problem_id": ids.copy(),
+        "total_s": np.zeros(n),
+        "solve_s": np.zeros(n),
+        "success": np.zeros(n, dtype=bool),
+        "path_length": np.full(n, np.nan),
+        "vertices": np.zeros(n, dtype=np.int64),
+    }
+    for i, problem in enumerate(problems):
+        t0 = time.perf_counter()
+        r = _run_planner(planner, problem, arm, plan_seed(seed, ids[i]), time_limit_s, resolution)
+        out["total_s"][i] = time.perf_counter() - t0
+        out["solve_s"][i] = r.seconds
+        out["success"][i] = r.solved
+        out["path_length"][i] = r.cost
+        out["vertices"][i] = r.vertices
+        if progress is not None:
+            progress(i + 1, out)
+    return out
+
+
+__all__ = [
+    "PLANNERS",
+    "make_select_fn",
+    "plan_seed",
+    "run_online",
+    "run_planner_baseline",
+]

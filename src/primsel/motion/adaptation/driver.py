@@ -1,0 +1,255 @@
+"""The Python entry points of the compiled kernel: :func:`failure_rates`, :func:`adapt_once`."""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+
+import numba
+import numpy as np
+
+from primsel.motion.adaptation.kernel import adapt_trial, pairs_initially_free, run_trials
+from primsel.motion.adaptation.packing import (
+    ObstacleTables,
+    PackedPaths,
+    Pairs,
+    TrialOutcomes,
+    Trials,
+    TrialSettings,
+)
+from primsel.motion.adaptation.params import DEFAULT_PARAMS, AdaptParams
+from primsel.motion.arm import DEFAULT_ARM, Arm, check_path_array, densify
+from primsel.motion.problems import Problem
+from primsel.motion.rng import seed_key, trial_key
+
+
+def _validate_pairs(pair_problem_ids, pair_primitive_ids, n_problems, n_paths, paths):
+    prob = np.ascontiguousarray(pair_problem_ids, dtype=np.int64).reshape(-1)
+    prim = np.ascontiguousarray(pair_primitive_ids, dtype=np.int64).reshape(-1)
+    if prob.shape != prim.shape:
+        raise ValueError(
+            f"pair_problem_ids {prob.shape} and pair_primitive_ids {prim.shape} "
+            "must have the same length"
+        )
+    if prob.size and (prob.min() < 0 or prob.max() >= n_problems):
+        raise ValueError(f"pair_problem_ids must index the {n_problems} problems")
+    if prim.size and (prim.min() < 0 or prim.max() >= n_paths):
+        raise ValueError(f"pair_primitive_ids must index the {n_paths} paths")
+    for j in np.unique(prim):
+        if paths[j] is None:
+            raise ValueError(f"primitive {j} has no path (unsolved problem)")
+    return prob, prim
+
+
+def failure_rates(
+    paths: Sequence[np.ndarray | None],
+    problems: Sequence[Problem],
+    pair_problem_ids,
+    pair_primitive_ids,
+    *,
+    n_trials: int = 100,
+    seed: int = 0,
+    stream: str = "adapt",
+    params: AdaptParams = DEFAULT_PARAMS,
+    arm: Arm = DEFAULT_ARM,
+    return_trials: bool = False,
+):
+    """Adaptation failure rate of each (primitive path, problem) pair over ``n_trials`` trials.
+
+    Pair p adapts ``paths[pair_primitive_ids[p]]`` to ``problems[pair_problem_ids[p]]``.
+    Trial random numbers are keyed by (seed, stream, problem id, primitive id, trial), where
+    the ids are these indices: give every pool its own ``stream`` (e.g. "train", "test") so
+    pools with overlapping ids draw independent numbers. A pair whose path is already free at
+    e costs 0 without trials; a pair whose start or goal collides costs 1 (counted).
+
+    Parameters
+    ----------
+    paths : sequence of numpy.ndarray or None
+        ``paths[j]`` is primitive j's waypoint path (m_j, 4); None for an unsolved problem
+        (no pair may use it).
+    problems : sequence of Problem
+        ``problems[i]`` is the problem with id i.
+    pair_problem_ids, pair_primitive_ids : array_like of int
+        The pairs, (n_pairs,) each.
+    n_trials : int
+        Trials per colliding pair.
+    seed : int
+        Seed of the random numbers.
+    stream : str
+        Name of the random stream.
+    params : AdaptParams
+        The adaptation parameters.
+    arm : Arm
+        The arm.
+    return_trials : bool
+        Also return the per-trial arrays of the colliding pairs.
+
+    Returns
+    -------
+    rates : numpy.ndarray
+        float64 (n_pairs,) failure rates.
+    stats : dict
+        Per-pair arrays (``colliding``, ``successes``, ``failures``, ``cap_hits``,
+        ``mean_rounds``, ``mean_checks``, ``endpoint_collisions``) and totals (``seconds``,
+        ``trials``, ``trials_per_s``, ``checks``, ...). With ``return_trials``,
+        ``stats['trials_detail']`` holds the per-trial arrays (``pair``, ``trial``,
+        ``success``, ``rounds``, ``checks``, ``cap_hit``, ``max_length_ratio``).
+    """
+    if n_trials < 1:
+        raise ValueError(f"n_trials must be >= 1, got {n_trials}")
+    if not isinstance(params, AdaptParams):
+        raise TypeError("params must be an AdaptParams")
+    prob, prim = _validate_pairs(
+        pair_problem_ids, pair_primitive_ids, len(problems), len(paths), paths
+    )
+    n_pairs = prob.size
+    t_start = time.perf_counter()
+    lengths = arm.lengths
+    # Only pack what the pairs use, so shards stay cheap; the RNG keys use the global ids.
+    used_prob, prob_local = np.unique(prob, return_inverse=True)
+    used_prim, prim_local = np.unique(prim, return_inverse=True)
+    tables = ObstacleTables.stack([problems[i] for i in used_prob], lengths)
+    packed = PackedPaths.build([paths[j] for j in used_prim], params.resolution)
+    pairs = Pairs(
+        np.ascontiguousarray(prob_local, dtype=np.int64),
+        np.ascontiguousarray(prim_local, dtype=np.int64),
+        prob,
+        prim,
+    )
+
+    free = np.zeros(n_pairs, dtype=np.bool_)
+    endpoint_bad = np.zeros(n_pairs, dtype=np.bool_)
+    first_checks = np.zeros(n_pairs, dtype=np.int64)
+    if n_pairs:
+        pairs_initially_free(
+            pairs, packed, tables, lengths, params.resolution, free, endpoint_bad, first_checks
+        )
+    colliding = ~free & ~endpoint_bad
+    cp = np.flatnonzero(colliding)
+    trials = Trials(
+        np.repeat(cp, n_trials).astype(np.int64),
+        np.tile(np.arange(n_trials, dtype=np.int64), cp.size),
+    )
+    n_items = trials.pair.size
+    out = TrialOutcomes.empty(n_items)
+    t_trials = time.perf_counter()
+    if n_items:
+        run_trials(
+            trials,
+            pairs,
+            packed,
+            tables,
+            lengths,
+            seed_key(seed, stream),
+            TrialSettings.build(params, arm.joint_limit),
+            out,
+        )
+    trial_seconds = time.perf_counter() - t_trials
+
+    succ, rounds, checks, cap = out.success, out.rounds, out.checks, out.cap_hit
+    rates = np.where(endpoint_bad, 1.0, 0.0)
+    successes = np.zeros(n_pairs, dtype=np.int64)
+    cap_hits = np.zeros(n_pairs, dtype=np.int64)
+    mean_rounds = np.zeros(n_pairs)
+    mean_checks = first_checks.astype(np.float64)
+    if cp.size:
+        s = succ.reshape(cp.size, n_trials)
+        successes[cp] = s.sum(axis=1)
+        cap_hits[cp] = cap.reshape(cp.size, n_trials).sum(axis=1)
+        mean_rounds[cp] = rounds.reshape(cp.size, n_trials).mean(axis=1)
+        mean_checks[cp] = checks.reshape(cp.size, n_trials).mean(axis=1)
+        rates[cp] = 1.0 - successes[cp] / n_trials
+    failures = np.where(colliding, n_trials - successes, 0)
+    failures[endpoint_bad] = n_trials
+    seconds = time.perf_counter() - t_start
+    stats = {
+        "colliding": colliding,
+        "endpoint_collisions": endpoint_bad,
+        "successes": successes,
+        "failures": failures,
+        "cap_hits": cap_hits,
+        "mean_rounds": mean_rounds,
+        "mean_checks": mean_checks,
+        "n_pairs": int(n_pairs),
+        "n_colliding": int(cp.size),
+        "n_endpoint_collisions": int(endpoint_bad.sum()),
+        "trials": int(n_items),
+        "checks": int(checks.sum() + first_checks[free].sum()),
+        "seconds": seconds,
+        "trial_seconds": trial_seconds,
+        "trials_per_s": n_items / trial_seconds if n_items and trial_seconds > 0 else math.nan,
+        "seconds_per_check": trial_seconds / checks.sum() if n_items and checks.sum() else math.nan,
+        "n_threads": int(numba.get_num_threads()),
+        "params": params.as_dict(),
+    }
+    if return_trials:
+        stats["trials_detail"] = {
+            "pair": trials.pair,
+            "trial": trials.trial,
+            "success": out.success,
+            "rounds": out.rounds,
+            "checks": out.checks,
+            "cap_hit": out.cap_hit,
+            "max_length_ratio": out.max_length_ratio,
+        }
+    return rates, stats
+
+
+def adapt_once(
+    path: np.ndarray,
+    problem: Problem,
+    *,
+    seed: int = 0,
+    stream: str = "online",
+    problem_id: int = 0,
+    primitive_id: int = 0,
+    trial: int = 0,
+    params: AdaptParams = DEFAULT_PARAMS,
+    arm: Arm = DEFAULT_ARM,
+):
+    """One adaptation trial of ``path`` to ``problem``.
+
+    The random numbers are those of trial ``trial`` of the pair (problem_id, primitive_id)
+    in :func:`failure_rates` with the same seed and stream.
+
+    Parameters
+    ----------
+    path : numpy.ndarray
+        Waypoint path (m, 4).
+    problem : Problem
+        The problem to adapt the path to.
+    seed : int
+        Seed of the random numbers.
+    stream : str
+        Name of the random stream.
+    problem_id, primitive_id, trial : int
+        The ids that key the trial's random numbers.
+    params : AdaptParams
+        The adaptation parameters.
+    arm : Arm
+        The arm.
+
+    Returns
+    -------
+    success : bool
+        Whether the adapted path is collision-free at e.
+    adapted_path : numpy.ndarray
+        The final dense path (the densified control points).
+    n_rounds : int
+        Rounds performed.
+    n_checks : int
+        Configuration checks performed.
+    """
+    path = check_path_array(path)
+    if not isinstance(problem, Problem):
+        raise TypeError(f"problem must be a Problem, got {type(problem).__name__}")
+    tables = ObstacleTables.stack([problem], arm.lengths).of(0)
+    C = np.ascontiguousarray(densify(path, params.resolution))
+    key = trial_key(
+        seed_key(seed, stream), np.uint64(problem_id), np.uint64(primitive_id), np.uint64(trial)
+    )
+    ok, rounds, chk, _cap, _ratio = adapt_trial(
+        C, np.uint64(key), arm.lengths, tables, TrialSettings.build(params, arm.joint_limit)
+    )
+    return bool(ok), densify(C, params.resolution), int(rounds), int(chk)

@@ -1,0 +1,200 @@
+"""Inputs and outputs of the compiled kernel, grouped into numba-friendly named tuples.
+
+Each group is a :class:`typing.NamedTuple` of arrays and scalars; numba passes named tuples
+to compiled functions as typed structs, so the kernel reads ``tables.cx`` or
+``settings.max_rounds`` instead of taking every array as its own positional argument.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import NamedTuple
+
+import numpy as np
+
+from primsel.motion.adaptation.params import AdaptParams
+from primsel.motion.arm import N_LINKS, check_path_array, densify
+from primsel.motion.problems import Problem
+
+
+class ObstacleTables(NamedTuple):
+    """Padded obstacle tables for the compiled checker (see ``arm.obstacle_tables``).
+
+    For one problem the shapes are ``cx``, ``cy``, ``r2`` (M,), ``link_obs`` (4, M) int64 and
+    ``link_cnt`` (4,) int64; :meth:`stack` builds them stacked over P problems, with a
+    leading axis P. ``link_obs[..., k, :link_cnt[..., k]]`` lists the obstacles link k can
+    reach.
+    """
+
+    cx: np.ndarray
+    cy: np.ndarray
+    r2: np.ndarray
+    link_obs: np.ndarray
+    link_cnt: np.ndarray
+
+    @classmethod
+    def stack(cls, problems: Sequence[Problem], lengths: np.ndarray) -> ObstacleTables:
+        """Tables of ``problems``, padded to the largest obstacle count and stacked.
+
+        Parameters
+        ----------
+        problems : sequence of Problem
+            At least one problem.
+        lengths : numpy.ndarray
+            Link lengths (4,), which decide the obstacles each link can reach.
+
+        Returns
+        -------
+        ObstacleTables
+            Arrays with a leading axis of ``len(problems)``.
+        """
+        if len(problems) == 0:
+            raise ValueError("need at least one problem")
+        m = max(1, max(p.n_obstacles for p in problems))
+        n = len(problems)
+        cx = np.zeros((n, m))
+        cy = np.zeros((n, m))
+        r2 = np.zeros((n, m))
+        link_obs = np.zeros((n, N_LINKS, m), dtype=np.int64)
+        link_cnt = np.zeros((n, N_LINKS), dtype=np.int64)
+        reach = np.cumsum(lengths)
+        for i, p in enumerate(problems):
+            if not isinstance(p, Problem):
+                raise TypeError(f"problems[{i}] is {type(p).__name__}, not Problem")
+            k = p.n_obstacles
+            cx[i, :k] = p.centres[:, 0]
+            cy[i, :k] = p.centres[:, 1]
+            r2[i, :k] = p.radii * p.radii
+            gap = np.hypot(p.centres[:, 0], p.centres[:, 1]) - p.radii
+            for j in range(N_LINKS):
+                idx = np.flatnonzero(gap < reach[j])
+                link_obs[i, j, : idx.size] = idx
+                link_cnt[i, j] = idx.size
+        return cls(cx, cy, r2, link_obs, link_cnt)
+
+    def of(self, i: int) -> ObstacleTables:
+        """The tables of problem ``i`` of stacked tables."""
+        return ObstacleTables(*(a[i] for a in self))
+
+
+class PackedPaths(NamedTuple):
+    """Primitive paths densified at e, concatenated: ``dense`` (N, 4), ``offsets`` (n+1,)."""
+
+    dense: np.ndarray
+    offsets: np.ndarray
+
+    @classmethod
+    def build(cls, paths: Sequence[np.ndarray | None], resolution: float) -> PackedPaths:
+        """Densify and concatenate ``paths``; a None path is stored as an empty one.
+
+        Parameters
+        ----------
+        paths : sequence of numpy.ndarray or None
+            Waypoint paths (m_j, 4).
+        resolution : float
+            Discretisation resolution e.
+
+        Returns
+        -------
+        PackedPaths
+            Path j is ``dense[offsets[j]:offsets[j + 1]]``.
+        """
+        dens = []
+        for i, p in enumerate(paths):
+            if p is None:
+                dens.append(np.zeros((0, N_LINKS)))
+            else:
+                dens.append(densify(check_path_array(p, f"paths[{i}]"), resolution))
+        offsets = np.zeros(len(dens) + 1, dtype=np.int64)
+        offsets[1:] = np.cumsum([d.shape[0] for d in dens])
+        dense = np.ascontiguousarray(np.concatenate(dens)) if dens else np.zeros((0, N_LINKS))
+        return cls(dense, offsets)
+
+    def path(self, i: int) -> np.ndarray:
+        """Densified path ``i``."""
+        return self.dense[self.offsets[i] : self.offsets[i + 1]]
+
+
+class Pairs(NamedTuple):
+    """(problem, primitive) pairs, int64 (n_pairs,) each.
+
+    ``prob`` and ``prim`` index the packed :class:`ObstacleTables` and :class:`PackedPaths`;
+    ``key_prob`` and ``key_prim`` are the caller's ids, which key the random numbers.
+    """
+
+    prob: np.ndarray
+    prim: np.ndarray
+    key_prob: np.ndarray
+    key_prim: np.ndarray
+
+
+class Trials(NamedTuple):
+    """Work items of the trial kernel: pair index and trial index, int64 (n_items,) each."""
+
+    pair: np.ndarray
+    trial: np.ndarray
+
+
+class TrialOutcomes(NamedTuple):
+    """Per-trial outputs of the kernel, (n_items,) each; the kernel writes them in place."""
+
+    success: np.ndarray
+    rounds: np.ndarray
+    checks: np.ndarray
+    cap_hit: np.ndarray
+    max_length_ratio: np.ndarray
+
+    @classmethod
+    def empty(cls, n: int) -> TrialOutcomes:
+        """Outcome arrays of ``n`` trials (failed, 0 rounds, 0 checks, ratio 1)."""
+        return cls(
+            np.zeros(n, dtype=np.bool_),
+            np.zeros(n, dtype=np.int64),
+            np.zeros(n, dtype=np.int64),
+            np.zeros(n, dtype=np.bool_),
+            np.ones(n),
+        )
+
+
+class TrialSettings(NamedTuple):
+    """:class:`AdaptParams` and the arm's joint limit as the kernel reads them.
+
+    ``sigma`` is in radians, ``taper_w`` holds :meth:`AdaptParams.taper_weights` and
+    ``time_limit`` <= 0 disables the wall-clock cutoff.
+    """
+
+    resolution: float
+    sigma: float
+    taper_w: np.ndarray
+    merge_gap: int
+    max_rounds: int
+    length_cap: float
+    joint_limit: float
+    time_limit: float
+
+    @classmethod
+    def build(cls, params: AdaptParams, joint_limit: float) -> TrialSettings:
+        """Settings of ``params`` for an arm with joint limits ``[-joint_limit, joint_limit]``.
+
+        Parameters
+        ----------
+        params : AdaptParams
+            The adaptation parameters.
+        joint_limit : float
+            The arm's joint limit in radians.
+
+        Returns
+        -------
+        TrialSettings
+            The kernel's view of the parameters.
+        """
+        return cls(
+            params.resolution,
+            params.sigma,
+            params.taper_weights(),
+            params.merge_gap,
+            params.max_rounds,
+            params.length_cap,
+            joint_limit,
+            params.time_limit_s or 0.0,
+        )

@@ -1,0 +1,342 @@
+"""Plain numpy implementation of the adaptation procedure (the kernel's test oracle).
+
+Written for readability, one trial at a time, vectorised only within a round; it follows the
+procedure described in :mod:`primsel.motion.adaptation` step by step and performs the same
+IEEE operations in the same order (the polynomial ``sincos_np``, the counter-based
+generator's numpy twin, the same segment-circle formula), so its outcomes, round counts and
+check counts equal those of :mod:`primsel.motion.adaptation.kernel` exactly, without
+importing it. It is ~50-100x slower and is used by tests, by the benchmark, and to calibrate
+the round budget (what a straightforward implementation does in the paper's 0.1 s).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+
+import numpy as np
+
+from primsel.motion.adaptation.params import DEFAULT_PARAMS, AdaptParams
+from primsel.motion.arm import (
+    DEFAULT_ARM,
+    N_LINKS,
+    Arm,
+    check_path_array,
+    obstacle_tables,
+    sincos_np,
+)
+from primsel.motion.problems import Problem
+from primsel.motion.rng import normal_pair_np, seed_key, trial_key_np
+
+
+def _steps(C: np.ndarray, resolution: float) -> np.ndarray:
+    """k_i = max(1, ceil(max_j |C[i+1,j]-C[i,j]| / e)) for every segment."""
+    d = np.abs(C[1:] - C[:-1])
+    dmax = np.maximum(np.maximum(d[:, 0], d[:, 1]), np.maximum(d[:, 2], d[:, 3]))
+    return np.maximum(1, np.ceil(dmax / resolution).astype(np.int64))
+
+
+def densify_np(path: np.ndarray, resolution: float) -> np.ndarray:
+    """numpy twin of :func:`primsel.motion.arm.densify` (identical output).
+
+    Parameters
+    ----------
+    path : numpy.ndarray
+        Waypoint path (m, 4).
+    resolution : float
+        Discretisation resolution e.
+
+    Returns
+    -------
+    numpy.ndarray
+        The dense path (N, 4).
+    """
+    path = check_path_array(path)
+    ks = _steps(path, resolution)
+    q = _segment_configs(path, np.arange(path.shape[0] - 1), ks)
+    return np.vstack([q, path[-1:]])
+
+
+def _segment_configs(C: np.ndarray, segs: np.ndarray, ks: np.ndarray) -> np.ndarray:
+    """Configurations C[s] + (t/k_s)(C[s+1]-C[s]), t = 0..k_s-1, for the segments ``segs``."""
+    k = ks[segs]
+    seg_of = np.repeat(segs, k)
+    kk = np.repeat(k, k)
+    start = np.cumsum(k) - k
+    t = np.arange(seg_of.size) - np.repeat(start, k)
+    f = t.astype(np.float64) / kk.astype(np.float64)
+    a = C[seg_of]
+    d = C[seg_of + 1] - a
+    return a + f[:, None] * d
+
+
+def collisions_np(q: np.ndarray, lengths: np.ndarray, tables) -> np.ndarray:
+    """Collision flags of configurations with the compiled checker's arithmetic.
+
+    Parameters
+    ----------
+    q : numpy.ndarray
+        Configurations (n, 4).
+    lengths : numpy.ndarray
+        Link lengths (4,).
+    tables : tuple
+        ``(cx, cy, r2, link_obs, link_cnt)`` of one problem
+        (:func:`primsel.motion.arm.obstacle_tables`).
+
+    Returns
+    -------
+    numpy.ndarray
+        bool (n,), True where a configuration collides.
+    """
+    cx, cy, r2, link_obs, link_cnt = tables
+    n = q.shape[0]
+    xs = [np.zeros(n)]
+    ys = [np.zeros(n)]
+    theta = q[:, 0]
+    x = np.zeros(n)
+    y = np.zeros(n)
+    for k in range(N_LINKS):
+        if k:
+            theta = theta + q[:, k]
+        s, c = sincos_np(theta)
+        x = lengths[k] * c if k == 0 else x + lengths[k] * c
+        y = lengths[k] * s if k == 0 else y + lengths[k] * s
+        xs.append(x)
+        ys.append(y)
+    hit = np.zeros(n, dtype=bool)
+    for k in range(N_LINKS):
+        obs = link_obs[k, : link_cnt[k]]
+        if obs.size == 0:
+            continue
+        ax, ay = xs[k][:, None], ys[k][:, None]
+        dx = xs[k + 1][:, None] - ax
+        dy = ys[k + 1][:, None] - ay
+        ocx, ocy = cx[obs][None, :], cy[obs][None, :]
+        wx = ocx - ax
+        wy = ocy - ay
+        dd = dx * dx + dy * dy
+        t = (wx * dx + wy * dy) / dd
+        t = np.minimum(np.maximum(t, 0.0), 1.0)
+        ex = ocx - (ax + t * dx)
+        ey = ocy - (ay + t * dy)
+        hit |= np.any(ex * ex + ey * ey < r2[obs][None, :], axis=1)
+    return hit
+
+
+def _check(C, segs, ks, lengths, tables):
+    """Collision flag of each segment in ``segs`` and the number of configurations checked."""
+    if segs.size == 0:
+        return np.zeros(0, dtype=bool), 0
+    q = _segment_configs(C, segs, ks)
+    hit = collisions_np(q, lengths, tables)
+    start = np.cumsum(ks[segs]) - ks[segs]
+    return np.logical_or.reduceat(hit, start), q.shape[0]
+
+
+def _ranges(col: np.ndarray, merge_gap: int) -> list[tuple[int, int]]:
+    """Maximal colliding runs a..b-1 of segments -> control-point ranges [a, b], merged."""
+    padded = np.concatenate([[False], col, [False]]).astype(np.int8)
+    edges = np.diff(padded)
+    starts = np.flatnonzero(edges == 1)
+    stops = np.flatnonzero(edges == -1)  # run covers segments starts..stops-1 -> C [a, stops]
+    out: list[list[int]] = []
+    for a, b in zip(starts.tolist(), stops.tolist(), strict=True):
+        if out and a - out[-1][1] < merge_gap:
+            out[-1][1] = b
+        else:
+            out.append([a, b])
+    return [(a, b) for a, b in out]
+
+
+def adapt_trial_np(
+    dense: np.ndarray,
+    key,
+    lengths: np.ndarray,
+    tables,
+    params: AdaptParams,
+    joint_limit: float = np.pi,
+):
+    """One adaptation trial on a densified path.
+
+    Parameters
+    ----------
+    dense : numpy.ndarray
+        The primitive path densified at e (n, 4): the initial control points (not modified).
+    key : numpy.uint64
+        The trial's random key (:func:`primsel.motion.rng.trial_key_np`).
+    lengths : numpy.ndarray
+        Link lengths (4,).
+    tables : tuple
+        ``(cx, cy, r2, link_obs, link_cnt)`` of the problem.
+    params : AdaptParams
+        The adaptation parameters.
+    joint_limit : float
+        The arm's joint limit in radians.
+
+    Returns
+    -------
+    tuple
+        ``(success, rounds, checks, cap_hit, max_length_ratio, C)`` with C the final
+        control points.
+    """
+    C = np.array(dense, dtype=np.float64)
+    n = C.shape[0]
+    endpoints = collisions_np(C[[0, n - 1]], lengths, tables)
+    if endpoints.any():
+        return False, 0, 2, False, 1.0, C
+    t0 = time.perf_counter()
+    taper_w = params.taper_weights()
+    taper = params.taper
+    ks = _steps(C, params.resolution)
+    n0 = int(ks.sum()) + 1
+    cap = params.length_cap * n0
+    col, checks = _check(C, np.arange(n - 1), ks, lengths, tables)
+    if not col.any():
+        return True, 0, checks, False, 1.0, C
+    max_ratio = 1.0
+    counter = 0
+    for r in range(1, params.max_rounds + 1):
+        dirty = np.zeros(n - 1, dtype=bool)
+        for a, b in _ranges(col, params.merge_gap):
+            z0, z1 = normal_pair_np(key, counter)
+            z2, z3 = normal_pair_np(key, counter + 2)
+            counter += 4
+            delta = np.array(
+                [params.sigma * z0, params.sigma * z1, params.sigma * z2, params.sigma * z3]
+            )
+            lo, hi = max(a - taper, 1), min(b + taper, n - 2)
+            if lo > hi:
+                continue
+            idx = np.arange(lo, hi + 1)
+            w = np.where(
+                idx < a,
+                taper_w[np.clip(a - idx, 0, taper)],
+                np.where(idx > b, taper_w[np.clip(idx - b, 0, taper)], 1.0),
+            )
+            C[lo : hi + 1] = np.minimum(
+                np.maximum(C[lo : hi + 1] + w[:, None] * delta[None, :], -joint_limit), joint_limit
+            )
+            dirty[lo - 1 : hi + 1] = True
+        segs = np.flatnonzero(dirty)
+        ks[segs] = _steps(C, params.resolution)[segs]
+        total = int(ks.sum()) + 1
+        max_ratio = max(max_ratio, total / n0)
+        if total > cap:
+            return False, r, checks, True, max_ratio, C
+        seg_col, chk = _check(C, segs, ks, lengths, tables)
+        col[segs] = seg_col
+        checks += chk
+        if not col.any():
+            return True, r, checks, False, max_ratio, C
+        if params.time_limit_s is not None and time.perf_counter() - t0 > params.time_limit_s:
+            return False, r, checks, False, max_ratio, C
+    return False, params.max_rounds, checks, False, max_ratio, C
+
+
+def failure_rates_reference(
+    paths: Sequence[np.ndarray | None],
+    problems: Sequence[Problem],
+    pair_problem_ids,
+    pair_primitive_ids,
+    *,
+    n_trials: int = 100,
+    seed: int = 0,
+    stream: str = "adapt",
+    params: AdaptParams = DEFAULT_PARAMS,
+    arm: Arm = DEFAULT_ARM,
+):
+    """Same contract as :func:`primsel.motion.adaptation.failure_rates`, in plain numpy.
+
+    Parameters
+    ----------
+    paths : sequence of numpy.ndarray or None
+        ``paths[j]`` is primitive j's waypoint path (m_j, 4).
+    problems : sequence of Problem
+        ``problems[i]`` is the problem with id i.
+    pair_problem_ids, pair_primitive_ids : array_like of int
+        The pairs, (n_pairs,) each.
+    n_trials : int
+        Trials per colliding pair.
+    seed : int
+        Seed of the random numbers.
+    stream : str
+        Name of the random stream.
+    params : AdaptParams
+        The adaptation parameters.
+    arm : Arm
+        The arm.
+
+    Returns
+    -------
+    rates : numpy.ndarray
+        float64 (n_pairs,) failure rates.
+    stats : dict
+        Per-pair ``successes``, ``mean_rounds``, ``mean_checks``, ``cap_hits``,
+        ``colliding``, ``endpoint_collisions``, totals (``trials``, ``seconds``,
+        ``trials_per_s``) and the per-trial arrays ``trials_detail`` (for exact comparisons).
+    """
+    prob = np.asarray(pair_problem_ids, dtype=np.int64).reshape(-1)
+    prim = np.asarray(pair_primitive_ids, dtype=np.int64).reshape(-1)
+    if prob.shape != prim.shape:
+        raise ValueError("pair id arrays must have the same length")
+    lengths = arm.lengths
+    skey = seed_key(seed, stream)
+    n_pairs = prob.size
+    rates = np.zeros(n_pairs)
+    successes = np.zeros(n_pairs, dtype=np.int64)
+    cap_hits = np.zeros(n_pairs, dtype=np.int64)
+    mean_rounds = np.zeros(n_pairs)
+    mean_checks = np.zeros(n_pairs)
+    colliding = np.zeros(n_pairs, dtype=bool)
+    endpoint_bad = np.zeros(n_pairs, dtype=bool)
+    detail = {
+        k: []
+        for k in ("pair", "trial", "success", "rounds", "checks", "cap_hit", "max_length_ratio")
+    }
+    t_start = time.perf_counter()
+    n_items = 0
+    for p in range(n_pairs):
+        problem = problems[prob[p]]
+        tables = obstacle_tables(lengths, problem.centres, problem.radii)
+        dense = densify_np(paths[prim[p]], params.resolution)
+        if collisions_np(dense[[0, -1]], lengths, tables).any():
+            endpoint_bad[p] = True
+            rates[p] = 1.0
+            continue
+        ks = _steps(dense, params.resolution)
+        col, chk = _check(dense, np.arange(dense.shape[0] - 1), ks, lengths, tables)
+        mean_checks[p] = chk
+        if not col.any():
+            continue
+        colliding[p] = True
+        rounds = np.zeros(n_trials, dtype=np.int64)
+        checks = np.zeros(n_trials, dtype=np.int64)
+        for t in range(n_trials):
+            key = trial_key_np(skey, prob[p], prim[p], t)
+            ok, r, c, caphit, ratio, _ = adapt_trial_np(
+                dense, key, lengths, tables, params, arm.joint_limit
+            )
+            successes[p] += ok
+            cap_hits[p] += caphit
+            rounds[t] = r
+            checks[t] = c
+            for name, v in zip(detail, (p, t, ok, r, c, caphit, ratio), strict=True):
+                detail[name].append(v)
+            n_items += 1
+        rates[p] = 1.0 - successes[p] / n_trials
+        mean_rounds[p] = rounds.mean()
+        mean_checks[p] = checks.mean()
+    seconds = time.perf_counter() - t_start
+    stats = {
+        "colliding": colliding,
+        "endpoint_collisions": endpoint_bad,
+        "successes": successes,
+        "cap_hits": cap_hits,
+        "mean_rounds": mean_rounds,
+        "mean_checks": mean_checks,
+        "trials": n_items,
+        "seconds": seconds,
+        "trials_per_s": n_items / seconds if n_items else float("nan"),
+        "trials_detail": {k: np.asarray(v) for k, v in detail.items()},
+    }
+    return rates, stats

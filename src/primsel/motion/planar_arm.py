@@ -1,0 +1,304 @@
+"""The paper's motion domain: the 4-link planar arm among discs (``motion.domain: planar_arm``).
+
+A thin adapter: the geometry and checkers are :class:`primsel.motion.arm.Arm`'s, problems,
+features and packing :mod:`primsel.motion.problems`', adaptation
+:mod:`primsel.motion.adaptation`'s. Config: ``motion.arm`` (``link_lengths``, ``start``,
+``goal``) and ``motion.problems`` (obstacle distribution and feature grid).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from primsel.motion.adaptation import AdaptParams, adapt_once, failure_rates
+from primsel.motion.arm import DEFAULT_ARM, Arm
+from primsel.motion.problems import (
+    Problem,
+    ProblemSampler,
+    feature_grid,
+    features,
+    pack_paths,
+    pack_problems,
+    unpack_paths,
+    unpack_problems,
+)
+
+#: Keys of ``motion.adapt`` that make :class:`~primsel.motion.adaptation.AdaptParams`.
+ADAPT_KEYS = ("resolution", "sigma_deg", "taper", "merge_gap", "max_rounds", "length_cap")
+
+
+def make_arm(arm_cfg: Mapping) -> Arm:
+    """The arm of a ``motion.arm`` config section.
+
+    Parameters
+    ----------
+    arm_cfg : mapping
+        ``link_lengths``, ``start`` and ``goal`` (lists of 4 numbers).
+
+    Returns
+    -------
+    Arm
+    """
+    return Arm(
+        link_lengths=tuple(arm_cfg["link_lengths"]),
+        start=tuple(arm_cfg["start"]),
+        goal=tuple(arm_cfg["goal"]),
+    )
+
+
+def make_sampler(arm: Arm, problems_cfg: Mapping) -> ProblemSampler:
+    """The obstacle sampler of a ``motion.problems`` config section for ``arm``.
+
+    Parameters
+    ----------
+    arm : Arm
+    problems_cfg : mapping
+        ``min_obstacles``, ``max_obstacles``, ``box``, ``min_radius``, ``max_radius``.
+
+    Returns
+    -------
+    ProblemSampler
+    """
+    return ProblemSampler(
+        arm=arm,
+        min_obstacles=problems_cfg["min_obstacles"],
+        max_obstacles=problems_cfg["max_obstacles"],
+        box=problems_cfg["box"],
+        min_radius=problems_cfg["min_radius"],
+        max_radius=problems_cfg["max_radius"],
+    )
+
+
+def make_adapt_params(adapt_cfg: Mapping) -> AdaptParams:
+    """The arm's adaptation parameters of a ``motion.adapt`` config section.
+
+    Parameters
+    ----------
+    adapt_cfg : mapping
+        The keys of :data:`ADAPT_KEYS` and ``time_limit_s``.
+
+    Returns
+    -------
+    AdaptParams
+    """
+    return AdaptParams(
+        **{k: adapt_cfg[k] for k in ADAPT_KEYS}, time_limit_s=adapt_cfg["time_limit_s"]
+    )
+
+
+@dataclass(frozen=True)
+class PlanarArmDomain:
+    """The planar arm as a :class:`~primsel.motion.domain.MotionDomain`.
+
+    Parameters
+    ----------
+    arm : Arm
+        Geometry, start and goal.
+    sampler : ProblemSampler or None
+        Obstacle distribution (its ``arm`` must be ``arm``); None: the domain cannot sample.
+    grid_n : int or None
+        Feature grid vertices per side (over the sampler's box); None: no features.
+    """
+
+    arm: Arm = DEFAULT_ARM
+    sampler: ProblemSampler | None = None
+    grid_n: int | None = None
+    name: ClassVar[str] = "planar_arm"
+
+    def __post_init__(self):
+        if self.sampler is not None and self.sampler.arm != self.arm:
+            raise ValueError("the problem sampler must use the domain's arm")
+
+    @classmethod
+    def from_config(cls, cfg: Mapping) -> PlanarArmDomain:
+        """The domain of ``cfg["arm"]`` and, when present, ``cfg["problems"]``.
+
+        Parameters
+        ----------
+        cfg : mapping
+            The ``motion`` config section or :func:`primsel.motion.domain.domain_config`.
+
+        Returns
+        -------
+        PlanarArmDomain
+        """
+        arm = make_arm(cfg["arm"]) if cfg.get("arm") else DEFAULT_ARM
+        problems = cfg.get("problems")
+        if not problems:
+            return cls(arm)
+        return cls(arm, make_sampler(arm, problems), int(problems["grid"]))
+
+    @classmethod
+    def for_arm(cls, arm: Arm | None = None) -> PlanarArmDomain:
+        """The domain of ``arm`` (None: the default arm), without problem settings.
+
+        Parameters
+        ----------
+        arm : Arm or None
+
+        Returns
+        -------
+        PlanarArmDomain
+        """
+        if arm is None:
+            return cls()
+        if not isinstance(arm, Arm):
+            raise TypeError(f"need a motion domain or an Arm, got {type(arm).__name__}")
+        return cls(arm)
+
+    # -------------------------------------------------------------- planning space
+
+    @property
+    def state_dim(self) -> int:
+        """4 joint angles."""
+        return self.arm.state_dim
+
+    @property
+    def start_q(self) -> np.ndarray:
+        """The arm's start configuration."""
+        return self.arm.start_q
+
+    @property
+    def goal_q(self) -> np.ndarray:
+        """The arm's goal configuration."""
+        return self.arm.goal_q
+
+    def state_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """The joint limits, see :meth:`Arm.state_bounds`."""
+        return self.arm.state_bounds()
+
+    def checkers(self, problem: Problem, resolution: float):
+        """Compiled validity and motion checkers, see :meth:`Arm.checkers`."""
+        return self.arm.checkers(problem, resolution)
+
+    def path_is_valid(self, path: np.ndarray, problem: Problem, resolution: float) -> bool:
+        """Exact check of the path densified at ``resolution``, see :meth:`Arm.path_is_valid`."""
+        return self.arm.path_is_valid(path, problem, resolution)
+
+    # -------------------------------------------------------------- problems
+
+    def _need_sampler(self) -> ProblemSampler:
+        if self.sampler is None:
+            raise ValueError("this domain was built without motion.problems settings")
+        return self.sampler
+
+    def sample(self, seed: int, stream: str, problem_id: int) -> Problem:
+        """See :meth:`ProblemSampler.sample`."""
+        return self._need_sampler().sample(seed, stream, problem_id)
+
+    def sample_many(self, seed: int, stream: str, problem_ids: Sequence[int]) -> list[Problem]:
+        """See :meth:`ProblemSampler.sample_many`."""
+        return self._need_sampler().sample_many(seed, stream, problem_ids)
+
+    def feature_grid(self) -> np.ndarray:
+        """``grid_n`` x ``grid_n`` vertices over the sampler's box."""
+        if self.grid_n is None:
+            raise ValueError("this domain was built without motion.problems settings")
+        return feature_grid(self._need_sampler().box, self.grid_n)
+
+    def features(self, problems: Sequence[Problem]) -> np.ndarray:
+        """Distances from the grid vertices to the nearest obstacle (0 inside)."""
+        return features(list(problems), self.feature_grid())
+
+    def pack_problems(self, problems: Sequence[Problem]) -> dict[str, np.ndarray]:
+        """``centres``, ``radii``, ``counts``, ``n_rejected``, see :func:`pack_problems`."""
+        return pack_problems(problems)
+
+    def unpack_problems(self, packed: Mapping[str, np.ndarray]) -> list[Problem]:
+        """Inverse of :meth:`pack_problems`."""
+        return unpack_problems(
+            packed["centres"], packed["radii"], packed["counts"], packed.get("n_rejected")
+        )
+
+    def problem_summary(self, problems: Sequence[Problem]) -> dict:
+        """Obstacle and rejected-draw counts of a pool."""
+        return {
+            "n_obstacles": int(sum(p.n_obstacles for p in problems)),
+            "n_rejected_draws": int(sum(p.n_rejected for p in problems)),
+        }
+
+    def pack_paths(self, paths: Sequence[np.ndarray | None]) -> dict[str, np.ndarray]:
+        """(m, 4) joint-space paths, see :func:`pack_paths`."""
+        return pack_paths(paths, dim=self.state_dim)
+
+    def unpack_paths(self, path_points: np.ndarray, path_offsets: np.ndarray) -> list:
+        """See :func:`unpack_paths`."""
+        return unpack_paths(path_points, path_offsets)
+
+    # -------------------------------------------------------------- adaptation
+
+    def adapt_params(self, adapt_cfg: Mapping) -> AdaptParams:
+        """See :func:`make_adapt_params`."""
+        return make_adapt_params(adapt_cfg)
+
+    def failure_rates(
+        self,
+        paths,
+        problems,
+        pair_problem_ids,
+        pair_primitive_ids,
+        *,
+        n_trials,
+        seed,
+        stream,
+        params,
+    ):
+        """The compiled kernel, :func:`primsel.motion.adaptation.failure_rates`."""
+        return failure_rates(
+            paths,
+            problems,
+            pair_problem_ids,
+            pair_primitive_ids,
+            n_trials=n_trials,
+            seed=seed,
+            stream=stream,
+            params=params,
+            arm=self.arm,
+        )
+
+    def adapt_once(self, path, problem, *, seed, stream, problem_id, primitive_id, trial, params):
+        """One trial, :func:`primsel.motion.adaptation.adapt_once`."""
+        return adapt_once(
+            path,
+            problem,
+            seed=seed,
+            stream=stream,
+            problem_id=problem_id,
+            primitive_id=primitive_id,
+            trial=trial,
+            params=params,
+            arm=self.arm,
+        )
+
+    # -------------------------------------------------------------- figure
+
+    def figure_data(self, problem: Problem, path: np.ndarray) -> dict:
+        """What Figure 2 draws: the arrays and the robot of
+        :func:`primsel.report.motion.plot_problem_figure` (its keyword arguments).
+
+        Parameters
+        ----------
+        problem : Problem
+            A library problem.
+        path : numpy.ndarray
+            Its path (m, 4); the figure draws the arm at 6 of its waypoints.
+
+        Returns
+        -------
+        dict
+            ``arm`` (the drawn robot: ``start_q``, ``goal_q``, ``joint_positions``),
+            ``centres``, ``radii``, ``path``, ``grid``, ``feats``, ``box``.
+        """
+        return {
+            "arm": self.arm,
+            "centres": problem.centres,
+            "radii": problem.radii,
+            "path": path,
+            "grid": self.feature_grid(),
+            "feats": self.features([problem])[0],
+            "box": self._need_sampler().box,
+        }

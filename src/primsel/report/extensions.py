@@ -1,0 +1,220 @@
+"""Markdown of the results that are not from the paper: baselines, top-k, library scaling.
+
+Every renderer takes the data files' contents (tables as DataFrames, JSON as dicts) and
+returns Markdown; nothing here computes a result.
+"""
+
+from __future__ import annotations
+
+import pandas as pd
+
+from primsel.extensions.scaling import crossover_size, linear_time_model, size_reaching
+from primsel.report.tables import LEARNER_LABELS, markdown_table
+
+
+def baselines_markdown(table: pd.DataFrame, seconds: dict[str, float]) -> str:
+    """Table III with the selectors a user would pick instead.
+
+    Parameters
+    ----------
+    table : DataFrame
+        ``table3_baselines.csv``: method, label, from_paper, train/test loss, selected cost.
+    seconds : dict
+        Median selection time per single query by method (a measurement).
+
+    Returns
+    -------
+    str
+    """
+    rows = [
+        [
+            r.label + ("" if r.from_paper else " *"),
+            f"{r.train_loss:.3f}" if r.train_loss == r.train_loss else "n/a",
+            f"{r.test_loss:.3f}",
+            f"{r.test_selected_cost:.3f}",
+            f"{seconds[r.method] * 1e6:.0f}",
+        ]
+        for r in table.itertuples()
+    ]
+    head = [
+        "Method",
+        "avg train loss",
+        "avg test loss",
+        "failure rate of selection",
+        "selection time (µs)",
+    ]
+    return (
+        "## Table III with baselines a user would pick instead (* = not from the paper)\n\n"
+        "Selection time: median per single query on this machine (a measurement; the losses "
+        "are deterministic). Lightning-style: start and goal are fixed in this study, so the "
+        "10 candidates nearest in start/goal tie and are a seeded random draw; full scan: "
+        "every library path is collision-checked in the new problem.\n\n"
+        + markdown_table(head, rows)
+    )
+
+
+def topk_markdown(df: pd.DataFrame, learners, k_max: int, plan_s: float) -> str:
+    """Top-k retrieval with fallback: P(all k fail) and the expected online time per k.
+
+    Parameters
+    ----------
+    df : DataFrame
+        ``topk_timing.csv``: learner, k, failure_rate, expected_s.
+    learners : sequence of str
+        Row order.
+    k_max : int
+        Largest k shown.
+    plan_s : float
+        The fallback's measured planning time (s).
+
+    Returns
+    -------
+    str
+    """
+    ks = range(1, k_max + 1)
+    md = markdown_table(
+        ["Learner"] + [f"k = {k}" for k in ks],
+        [
+            [LEARNER_LABELS.get(name, name)]
+            + [
+                f"{r.failure_rate:.3f} ({r.expected_s * 1e3:.0f} ms)"
+                for r in df[df["learner"] == name].itertuples()
+            ]
+            for name in learners
+        ],
+    )
+    return (
+        "## Top-k retrieval with fallback\n\nTry the k nearest primitives under the learner's "
+        "metric in order, one adaptation attempt each, until one succeeds; else plan with "
+        "PRM*. Cells: probability that all k fail (trials of different primitives are "
+        "independent, so it is the product of their failure rates per problem, averaged over "
+        "test problems) and, in brackets, the expected online time with measured adaptation "
+        f"times and PRM* at {plan_s:.2f} s (a measurement).\n\n" + md
+    )
+
+
+SCALING_LABELS = {**LEARNER_LABELS, "fullscan": "Full scan (fewest invalid states) *"}
+
+
+def _size_cells(df: pd.DataFrame, methods, sizes, column: str, fmt) -> list[list[str]]:
+    return [
+        [SCALING_LABELS.get(m, m)]
+        + [fmt(df[(df.method == m) & (df["size"] == s)][column].iloc[0]) for s in sizes]
+        for m in methods
+    ]
+
+
+def scaling_crossovers(
+    times: pd.DataFrame, adapt_s: float, nominal_adapt_s: float
+) -> tuple[dict, list[str]]:
+    """Fitted time per query (a + b size) of every method and where the local ones cross.
+
+    Parameters
+    ----------
+    times : DataFrame
+        ``selection_time.csv``: size, method, kind, single_median_s.
+    adapt_s : float
+        Measured time of one adaptation attempt (s).
+    nominal_adapt_s : float
+        The paper's nominal adaptation time (s).
+
+    Returns
+    -------
+    fits : dict
+        Method -> :func:`~primsel.extensions.scaling.linear_time_model`.
+    lines : list of str
+        The Markdown lines naming the crossovers.
+    """
+    methods = list(dict.fromkeys(times["method"]))
+    kinds = times.groupby("method", sort=False)["kind"].first().to_dict()
+    if times["size"].nunique() < 2:
+        return {}, []
+    fits = {}
+    for m in methods:
+        sub = times[times.method == m]
+        fits[m] = linear_time_model(sub["size"], sub["single_median_s"])
+    learners = [m for m in methods if m != "fullscan"]
+    lines = [
+        "Fitted time per query = a + b x size (median single queries): "
+        + "; ".join(
+            f"{SCALING_LABELS.get(m, m)} b = {fits[m]['per_primitive_s'] * 1e6:.2f} µs/primitive"
+            for m in methods
+        )
+        + "."
+    ]
+    # the reference: the learned global metric that grows slowest (else Euclidean/random)
+    globals_ = [m for m in learners if kinds[m] == "global"] or [
+        m for m in learners if kinds[m] == "none"
+    ]
+    fastest = min(globals_, key=lambda m: fits[m]["per_primitive_s"]) if globals_ else None
+    for m in (m for m in learners if kinds[m] == "local"):
+        parts = []
+        if fastest:
+            at = crossover_size(fits[m], fits[fastest])
+            parts.append(f"slower than {SCALING_LABELS[fastest]} from {at:.0f}")
+        parts.append(
+            f"slower than the full scan from {crossover_size(fits[m], fits['fullscan']):.0f}"
+        )
+        parts.append(
+            "its selection alone reaches one measured adaptation attempt "
+            f"({adapt_s * 1e3:.1f} ms) at {size_reaching(fits[m], adapt_s):.0f} and the "
+            f"paper's nominal {nominal_adapt_s} s at "
+            f"{size_reaching(fits[m], nominal_adapt_s):.0f}"
+        )
+        lines.append(
+            f"- {SCALING_LABELS[m]} (local, k d^2 per query): " + "; ".join(parts) + " primitives."
+        )
+    return fits, lines
+
+
+def scaling_markdown(
+    losses: pd.DataFrame, times: pd.DataFrame, adapt_s: float, nominal_adapt_s: float
+) -> str:
+    """The library-size scaling: loss and selection time per size, and the crossovers.
+
+    Parameters
+    ----------
+    losses : DataFrame
+        ``table.csv``: size, method, test_loss, best_cost.
+    times : DataFrame
+        ``selection_time.csv``: size, method, kind, n_features, single_median_s.
+    adapt_s, nominal_adapt_s : float
+        Measured and nominal time of one adaptation attempt (s).
+
+    Returns
+    -------
+    str
+    """
+    sizes = list(dict.fromkeys(losses["size"]))
+    methods = list(dict.fromkeys(losses["method"]))
+    heads = ["Method"] + [f"{s}" for s in sizes]
+    best_row = [
+        ["best in library (mean min cost)"]
+        + [f"{losses[losses['size'] == s]['best_cost'].iloc[0]:.3f}" for s in sizes]
+    ]
+    _, lines = scaling_crossovers(times, adapt_s, nominal_adapt_s)
+    d = int(times["n_features"].iloc[0])
+    loss_cells = _size_cells(losses, methods, sizes, "test_loss", lambda v: f"{v:.3f}")
+    time_cells = _size_cells(times, methods, sizes, "single_median_s", lambda v: f"{v * 1e6:.0f}")
+    return (
+        "## Library-size scaling (not from the paper)\n\n"
+        "A size-s library is the first s primitives of one planned pool; each size has its "
+        "own training edges and the test costs of its s columns. Full scan: every library "
+        "path collision-checked in the new problem (fewest invalid states).\n\n"
+        "### Average test loss\n\n"
+        + markdown_table(heads, loss_cells + best_row)
+        + "\n\n### Selection time per query (µs, median of single queries; a measurement)\n\n"
+        + markdown_table(heads, time_cells)
+        + "\n\n### Where the local metrics' k d^2 cost crosses over\n\n"
+        + f"Operation count at d = {d}: a local metric costs k (d^2 + 2d) = {d * d + 2 * d} "
+        f"multiply-adds per primitive; a global metric maps the query once (r d) and then "
+        f"pays at most r = {d} per primitive in the k-d tree.\n\n" + "\n".join(lines) + "\n"
+    )
+
+
+__all__ = [
+    "baselines_markdown",
+    "scaling_crossovers",
+    "scaling_markdown",
+    "topk_markdown",
+]

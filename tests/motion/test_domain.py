@@ -1,0 +1,78 @@
+"""The domain seam: the planar arm behind primsel.motion.domain behaves as the arm itself."""
+
+import numpy as np
+import pytest
+
+from primsel.motion.adaptation import AdaptParams
+from primsel.motion.arm import Arm
+from primsel.motion.domain import MotionDomain, as_domain, domain_config, make_domain
+from primsel.motion.planar_arm import PlanarArmDomain
+from primsel.motion.planning import plan
+from primsel.motion.problems import ProblemSampler, feature_grid, features
+from primsel.motion.study import cost_shard, pool_problems, sample_pools
+
+ARM = {"link_lengths": [0.3, 0.25, 0.25, 0.2], "start": [0.5, -0.5, 0, 0], "goal": [2, 1, 0, 0]}
+PROBLEMS = {
+    "min_obstacles": 2,
+    "max_obstacles": 5,
+    "box": 1.1,
+    "min_radius": 0.05,
+    "max_radius": 0.2,
+    "grid": 6,
+}
+MOTION = {"seeds": [0], "arm": ARM, "problems": PROBLEMS, "pools": {"train": 3}}
+
+
+def test_config_selects_the_domain_and_its_sections():
+    assert domain_config(MOTION) == {"domain": "planar_arm", "arm": ARM, "problems": PROBLEMS}
+    assert domain_config({**MOTION, "domain": "point_disc"}, problems=False) == {
+        "domain": "point_disc",
+        "point_disc": {},
+    }
+    with pytest.raises(ValueError, match="unknown motion domain"):
+        domain_config({**MOTION, "domain": "snake"})
+    d = make_domain(MOTION)
+    assert isinstance(d, MotionDomain) and d.name == "planar_arm"
+    assert d.arm == Arm(tuple(ARM["link_lengths"]), tuple(ARM["start"]), tuple(ARM["goal"]))
+
+
+def test_the_arm_domain_samples_and_features_like_the_arm_sampler():
+    d = make_domain(MOTION)
+    sampler = ProblemSampler(arm=d.arm, min_obstacles=2, max_obstacles=5, box=1.1, max_radius=0.2)
+    for i in range(5):
+        a, b = d.sample(4, "train", i), sampler.sample(4, "train", i)
+        np.testing.assert_array_equal(a.centres, b.centres)
+        np.testing.assert_array_equal(a.radii, b.radii)
+    probs = d.sample_many(4, "train", range(5))
+    np.testing.assert_array_equal(d.features(probs), features(probs, feature_grid(1.1, 6)))
+    arrays, summary = sample_pools(d, 4, {"train": 5})
+    assert arrays["train_X"].shape == (5, 36) and summary["train"]["n_problems"] == 5
+    for p, q in zip(probs, pool_problems(arrays, "train", d), strict=True):
+        np.testing.assert_array_equal(p.centres, q.centres)
+        assert p.n_rejected == q.n_rejected
+    with pytest.raises(ValueError, match="without motion.problems"):
+        make_domain(domain_config(MOTION, problems=False)).features(probs)
+
+
+def test_planning_through_the_domain_equals_planning_with_the_arm(arm, blocking_problem):
+    domain = as_domain(arm)
+    assert isinstance(domain, PlanarArmDomain) and domain.arm is arm
+    a = plan(blocking_problem, domain, seed=3, termination="vertices", n_vertices=250)
+    b = plan(blocking_problem, arm, seed=3, termination="vertices", n_vertices=250)
+    assert a.solved and a.vertices == b.vertices == 250
+    np.testing.assert_array_equal(a.path, b.path)
+    assert domain.path_is_valid(a.path, blocking_problem, 0.05)
+
+
+def test_costs_through_the_domain_equal_the_arm_kernel(tiny_library, arm):
+    paths, problems = tiny_library
+    kw = {"split": "train", "seed": 2, "n_trials": 5, "params": AdaptParams(max_rounds=4)}
+    pairs = (np.array([0, 1, 3, 7]), np.array([0, 2, 1, 3]))
+    by_domain, _ = cost_shard(paths, problems, *pairs, domain=PlanarArmDomain(arm), **kw)
+    by_arm, _ = cost_shard(paths, problems, *pairs, arm=arm, **kw)
+    for key, value in by_arm.items():
+        np.testing.assert_array_equal(by_domain[key], value)
+    with pytest.raises(ValueError, match="not both"):
+        cost_shard(paths, problems, *pairs, domain=as_domain(arm), arm=arm, **kw)
+    with pytest.raises(TypeError, match="motion domain or an Arm"):
+        as_domain("arm")

@@ -1,0 +1,182 @@
+"""The config checks without Snakemake: unknown keys, parameter names, the learner registry."""
+
+import copy
+from pathlib import Path
+
+import pytest
+import yaml
+
+from primsel.config_checks import (
+    ConfigError,
+    check_config,
+    check_learner_params,
+    check_unknown_keys,
+    describe_schema_errors,
+    unknown_keys,
+)
+from primsel.report.tables import LEARNER_LABELS
+from primsel.selection import registry
+
+REPO = Path(__file__).resolve().parents[1]
+SCHEMA = yaml.safe_load((REPO / "workflow" / "schemas" / "config.schema.yaml").read_text())
+TINY = yaml.safe_load((REPO / "tests" / "data" / "tiny_config.yaml").read_text())
+FULL = yaml.safe_load((REPO / "config.yaml").read_text())
+
+
+def tiny():
+    return copy.deepcopy(TINY)
+
+
+@pytest.mark.parametrize("config", [TINY, FULL], ids=["tiny", "full"])
+def test_the_shipped_configs_have_no_unknown_key(config):
+    assert unknown_keys(config, SCHEMA) == []
+
+
+def test_a_misspelt_top_level_key_names_the_close_match():
+    cfg = tiny()
+    cfg["synthetc"] = {"seeds": [1]}
+    assert unknown_keys(cfg, SCHEMA) == ["synthetc: unknown key; did you mean: synthetic?"]
+
+
+def test_close_matches_come_closest_first():
+    cfg = tiny()
+    cfg["motion_sweep"] = {}
+    assert unknown_keys(cfg, SCHEMA) == [
+        "motion_sweep: unknown key; did you mean: motion_sweeps, motion?"
+    ]
+
+
+@pytest.mark.parametrize(
+    "where, key, expected",
+    [
+        (("motion", "pools"), "libary", "motion.pools.libary: unknown key; did you mean: library?"),
+        (("near_far",), "epss", "near_far.epss: unknown key; did you mean: eps?"),
+        (
+            ("synthetic", "datasets", "basic"),
+            "alpah",
+            "synthetic.datasets.basic.alpah: unknown key; did you mean: alpha?",
+        ),
+        (("sweeps", "eps"), "learner", "sweeps.eps.learner: unknown key; did you mean: learners?"),
+        (
+            ("motion_sweeps", "adapt_budget"),
+            "n_tests",
+            "motion_sweeps.adapt_budget.n_tests: unknown key; did you mean: n_test?",
+        ),
+    ],
+)
+def test_a_misspelt_nested_key_names_its_full_path_and_close_matches(where, key, expected):
+    cfg = tiny()
+    node = cfg
+    for part in where:
+        node = node[part]
+    node[key] = 1
+    assert unknown_keys(cfg, SCHEMA) == [expected]
+
+
+def test_without_a_close_match_the_allowed_keys_are_listed():
+    cfg = tiny()
+    cfg["near_far"]["zzz"] = 1
+    assert unknown_keys(cfg, SCHEMA) == ["near_far.zzz: unknown key; allowed: eps"]
+
+
+def test_names_the_user_picks_are_not_unknown_keys():
+    cfg = tiny()
+    cfg["synthetic"]["datasets"]["my_set"] = dict(cfg["synthetic"]["datasets"]["basic"])
+    cfg["sweeps"]["another_sweep"] = dict(cfg["sweeps"]["eps"])
+    assert unknown_keys(cfg, SCHEMA) == []
+
+
+def test_every_unknown_key_is_reported_at_once():
+    cfg = tiny()
+    cfg["figure_1"] = {}
+    cfg["motion"]["adapt"]["sigma"] = 3
+    with pytest.raises(ConfigError) as err:
+        check_unknown_keys(cfg, SCHEMA)
+    assert str(err.value).splitlines() == [
+        "figure_1: unknown key; did you mean: figure1?",
+        "motion.adapt.sigma: unknown key; did you mean: sigma_deg?",
+    ]
+
+
+def test_schema_error_messages_describe_unknown_keys_the_same_way():
+    cfg = tiny()
+    cfg["synthetc"] = {}
+    cfg["near_far"]["eps"] = -1
+    lines = describe_schema_errors(cfg, SCHEMA).splitlines()
+    assert "  synthetc: unknown key; did you mean: synthetic?" in lines
+    assert any(line.startswith("  near_far.eps: -1 ") for line in lines)
+
+
+def _open_objects(node, path=""):
+    """Paths of the object schemas that accept any key (neither closed nor a typed map)."""
+    found = []
+    if isinstance(node, dict):
+        if node.get("type") == "object" and "additionalProperties" not in node:
+            found.append(path)
+        for key, value in node.items():
+            found += _open_objects(value, f"{path}/{key}")
+    return found
+
+
+def test_the_schema_closes_every_object_but_the_selector_parameters():
+    """The only open objects are constructor parameters, which check_config checks by name."""
+    assert _open_objects(SCHEMA) == [
+        "/properties/learner_params/additionalProperties",
+        "/properties/motion/properties/baselines/properties/nca_global",
+        "/properties/motion/properties/baselines/properties/lightning",
+        "/properties/motion/properties/baselines/properties/fullscan",
+    ]
+    assert SCHEMA["additionalProperties"] is False
+
+
+def test_a_misspelt_learner_parameter_names_the_close_match():
+    with pytest.raises(ConfigError, match=r"^learner_params\.lmnn_global\.muu: unknown "):
+        check_learner_params({"lmnn_global": {"muu": 0.3}})
+    with pytest.raises(ConfigError, match=r"did you mean: mu\?$"):
+        check_learner_params({"lmnn_global": {"muu": 0.3}})
+
+
+@pytest.mark.parametrize(
+    "name, param, match",
+    [
+        ("lightning", "n_candidate", r"motion\.baselines\.lightning\.n_candidate: .*n_candidates"),
+        ("nca_global", "max_iters", r"motion\.baselines\.nca_global\.max_iters: .*max_iter"),
+        ("fullscan", "resolutoin", r"motion\.baselines\.fullscan\.resolutoin: .*resolution"),
+    ],
+)
+def test_a_misspelt_baseline_parameter_is_rejected(name, param, match):
+    cfg = tiny()
+    cfg["motion"]["baselines"][name][param] = 1
+    with pytest.raises(ConfigError, match=match):
+        check_config(cfg)
+
+
+def test_the_valid_baseline_parameters_pass():
+    check_config(tiny())
+    check_config(copy.deepcopy(FULL))
+
+
+# --------------------------------------------------------------------------- learner registry
+
+
+def test_the_schema_learner_names_are_the_registry_paper_learners_in_order():
+    assert SCHEMA["$defs"]["learner_name"]["enum"] == list(registry.PAPER_LEARNERS)
+
+
+def test_config_checks_take_the_learner_names_from_the_registry():
+    with pytest.raises(ConfigError) as err:
+        check_learner_params({"zzz": {}})
+    assert str(err.value).split("allowed: ")[1].split(", ") == list(registry.PAPER_LEARNERS)
+    outside = [n for n in registry.SELECTORS if n not in registry.PAPER_LEARNERS]
+    assert outside  # nca_global and the collision-count selectors are not paper learners
+    for name in outside:
+        with pytest.raises(ConfigError, match=rf"^learner_params\.{name}: unknown learner"):
+            check_learner_params({name: {}})
+    for name in registry.PAPER_LEARNERS:
+        check_learner_params({name: {}})
+
+
+def test_the_table_labels_are_the_registry_labels():
+    assert list(LEARNER_LABELS) == list(registry.PAPER_LEARNERS)
+    assert LEARNER_LABELS == {n: registry.SELECTORS[n].label for n in registry.PAPER_LEARNERS}
+    assert LEARNER_LABELS["kissme_global"] == "KISSME global"

@@ -1,0 +1,26 @@
+"""The tiny study, built once per test session for the workflow tests that read its outputs."""
+
+import copy
+import json
+
+import pytest
+import yaml
+
+from workflow.utils import REPO, make_workdir, package_copy, run_snakemake
+
+TINY = yaml.safe_load((REPO / "tests" / "data" / "tiny_config.yaml").read_text())
+
+
+@pytest.fixture(scope="session")
+def built(tmp_path_factory):
+    """A work folder holding the tiny study, fully built (``snakemake --cores 2``).
+
+    Tests may change its config or package copy, and restore them before they return.
+    """
+    work = make_workdir(tmp_path_factory.mktemp("tiny"), copy.deepcopy(TINY))
+    # The jobs import a private copy of the package, so a test can edit its code; the
+    # environment is remembered in the work folder for every later call.
+    env = package_copy(tmp_path_factory.mktemp("pkg"))
+    (work / ".env.json").write_text(json.dumps(env))
+    run_snakemake(work)
+    return work

@@ -1,0 +1,99 @@
+"""The workflow on a cluster-like executor: every job in its own process, as on a cluster.
+
+Snakemake's ``cluster-generic`` executor plugin submits each job through a command, like
+``sbatch`` or ``qsub``; here ``tests/workflow/cluster/submit.sh`` runs the job script in the
+background on this machine and ``tests/workflow/cluster/status.sh`` reports its state. Each job is a
+fresh Python process that re-reads the workflow, so the run only succeeds (and only equals
+the local run) if every job reads just its declared inputs and writes its declared outputs,
+with no state shared in memory. See docs/cluster.md.
+"""
+
+import copy
+import json
+import re
+import shlex
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import pytest
+import yaml
+
+from workflow.utils import (
+    REPO,
+    compare_outputs,
+    make_workdir,
+    package_copy,
+    planned_jobs,
+    result_files,
+    run_snakemake,
+    small_config,
+)
+
+pytestmark = pytest.mark.workflow
+
+TINY = yaml.safe_load((REPO / "tests" / "data" / "tiny_config.yaml").read_text())
+CLUSTER = REPO / "tests" / "workflow" / "cluster"
+
+
+def cluster_args(state) -> list[str]:
+    """The executor options of a cluster-generic run whose job bookkeeping is in ``state``."""
+    submit = f"bash {shlex.quote(str(CLUSTER / 'submit.sh'))} {shlex.quote(str(state))}"
+    status = f"bash {shlex.quote(str(CLUSTER / 'status.sh'))} {shlex.quote(str(state))}"
+    return [
+        "--executor",
+        "cluster-generic",
+        "--cluster-generic-submit-cmd",
+        submit,
+        "--cluster-generic-status-cmd",
+        status,
+        "--jobs",
+        "4",
+        "--seconds-between-status-checks",
+        "1",
+    ]
+
+
+def test_cluster_run_equals_the_local_run(tmp_path):
+    cfg = small_config(TINY)
+    # Both runs import one private copy of the package, so a concurrent edit of src/ cannot
+    # make them differ; the cluster jobs get it through the environment, as on SLURM.
+    env = package_copy(_mkdir(tmp_path / "pkg"))
+    local = make_workdir(_mkdir(tmp_path / "local"), copy.deepcopy(cfg))
+    cluster = make_workdir(_mkdir(tmp_path / "cluster"), copy.deepcopy(cfg))
+    for work in (local, cluster):  # run_snakemake and planned_jobs use it for every call
+        (work / ".env.json").write_text(json.dumps(env))
+    n_jobs = len(planned_jobs(cluster))
+    assert n_jobs > 20
+
+    # The two runs are independent: run them side by side.
+    state = cluster / ".cluster"
+    t0 = time.monotonic()
+    with ThreadPoolExecutor(2) as pool:
+        reference = pool.submit(run_snakemake, local)
+        proc = run_snakemake(cluster, *cluster_args(state))
+        reference.result()
+    print(f"local and cluster-generic runs: {time.monotonic() - t0:.0f} s, {n_jobs} jobs")
+
+    # Every job but the local ones (the target rule `all`) went through the submit script,
+    # each in its own process that exited 0.
+    log = proc.stdout + proc.stderr
+    submitted = re.findall(r"Submitted job \d+ with external jobid '(\d+)'", log)
+    remote = re.findall(r"^rule (\w+):", log, re.MULTILINE)
+    local_rules = re.findall(r"^localrule (\w+):", log, re.MULTILINE)
+    assert len(remote) + len(local_rules) == n_jobs, log
+    assert len(submitted) == len(remote) > 20, log
+    assert len(set(submitted)) == len(submitted)
+    for jobid in submitted:
+        exit_file = state / f"{jobid}.exit"
+        assert exit_file.read_text().strip() == "0", (state / f"{jobid}.log").read_text()
+        # the job's own Snakemake read the package from the copy in its environment
+        assert env["PYTHONPATH"] in (state / f"{jobid}.log").read_text()
+
+    assert len(result_files(cluster)) > 60
+    assert compare_outputs(local, cluster) > 50
+    assert planned_jobs(cluster) == []
+
+
+def _mkdir(path):
+    path.mkdir()
+    return path

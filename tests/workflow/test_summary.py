@@ -1,0 +1,168 @@
+"""results/summary.md of the tiny study: its numbers recomputed from the saved files."""
+
+import json
+import re
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from primsel.selection.registry import LABELS
+from workflow.utils import REPO
+
+# The tiny build is shared with test_workflow.py on one xdist worker.
+pytestmark = [pytest.mark.workflow, pytest.mark.xdist_group("tiny_build")]
+
+TINY = yaml.safe_load((REPO / "tests" / "data" / "tiny_config.yaml").read_text())
+PAPER = pd.read_csv(REPO / "workflow" / "resources" / "paper_results.csv", dtype=str)
+
+
+def first_table(text: str, heading: str) -> dict[str, list[str]]:
+    """Rows (first cell -> the other cells) of the first Markdown table after ``heading``."""
+    lines = text.splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith(heading))
+    rows, seen = {}, False
+    for line in lines[start + 1 :]:
+        if line.startswith("#") and seen:
+            break
+        if line.startswith("|"):
+            seen = True
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            if not set(cells[0]) <= {"-"}:
+                rows[cells[0]] = cells[1:]
+        elif seen:
+            break
+    assert rows, f"no table after {heading!r}"
+    return rows
+
+
+def paper(table: str, learner: str, dataset: str, metric: str) -> str | None:
+    hit = PAPER[
+        (PAPER["table"] == table)
+        & (PAPER["learner"] == learner)
+        & (PAPER["dataset"] == dataset)
+        & (PAPER["metric"] == metric)
+    ]
+    return hit["value"].iloc[0] if len(hit) else None
+
+
+def read_eval(path) -> dict:
+    return json.loads(path.read_text())
+
+
+@pytest.fixture(scope="module")
+def summary(built) -> str:
+    return (built / "results" / "summary.md").read_text()
+
+
+def test_table1_cells_are_seed_means_of_the_evaluations_beside_the_paper(built, summary):
+    rows = first_table(summary, "### Table I")
+    datasets = TINY["synthetic"]["tables"]["table1_synthetic"]
+    assert rows["Learner"] == ["Basic", "Noisy"] and datasets == ["basic", "noisy"]
+    seeds = TINY["synthetic"]["seeds"]
+    for learner in TINY["learners"]:
+        for col, dataset in enumerate(datasets):
+            losses = [
+                read_eval(
+                    built / "results" / "synthetic" / dataset / f"seed{s}" / learner / "eval.json"
+                )["test_loss"]
+                for s in seeds
+            ]
+            cell = rows[LABELS[learner]][col]
+            assert cell.startswith(f"{np.mean(losses):.3f} ± {np.std(losses, ddof=1):.3f}"), cell
+            ref = paper("table1", learner, dataset, "test_loss")
+            assert ref is not None  # the tiny Table I columns are the paper's Basic and Noisy
+            assert cell.endswith(f"({ref})"), cell
+
+
+def test_table2_column_without_a_paper_value_has_none(summary):
+    rows = first_table(summary, "### Table II")
+    # the tiny Table II has Noisy (not a paper column of Table II) and edges20 (one)
+    col = TINY["synthetic"]["tables"]["table2_ablation"].index("noisy")
+    assert "(" not in rows["Random"][col]
+    col20 = TINY["synthetic"]["tables"]["table2_ablation"].index("edges20")
+    assert rows["Random"][col20].endswith(f"({paper('table2', 'random', 'edges20', 'test_loss')})")
+
+
+def test_table3_losses_are_the_learners_evaluations(built, summary):
+    rows = first_table(summary, "### Table III")
+    assert rows["Learner"] == ["train loss", "test loss", "paper train", "paper test"]
+    for learner in TINY["learners"]:
+        evals = [
+            read_eval(built / "results" / "motion" / f"seed{s}" / learner / "eval.json")
+            for s in TINY["motion"]["seeds"]
+        ]
+        train, test, paper_train, paper_test = rows[LABELS[learner]]
+        assert train == f"{np.mean([e['train_loss'] for e in evals]):.3f}"
+        assert test == f"{np.mean([e['test_loss'] for e in evals]):.3f}"
+        assert paper_train == paper("table3", learner, "motion", "train_loss")
+        assert paper_test == paper("table3", learner, "motion", "test_loss")
+
+
+def test_top1_failure_rate_is_the_cost_of_the_selected_primitive(built, summary):
+    rows = first_table(summary, "### Top-k")
+    for learner in TINY["learners"]:
+        ev = read_eval(built / "results" / "motion" / "seed0" / learner / "eval.json")
+        assert rows[LABELS[learner]][0].startswith(f"{ev['test_selected_cost']:.3f} ("), learner
+
+
+def test_library_statement_counts_the_primitives_of_the_data(built, summary):
+    with np.load(built / "results" / "motion" / "seed0" / "data.npz") as z:
+        k = z["primitives"].shape[0]
+        n_test = z["test_X"].shape[0]
+    assert f"Seed 0: a library of {k} primitives" in summary
+    assert f"{n_test} test problems ({n_test * k} pairs)" in summary
+
+
+def test_library_size_losses_are_the_evaluations_of_each_size(built, summary):
+    rows = first_table(summary, "## Library-size scaling")
+    sizes = TINY["motion"]["scaling"]["sizes"]
+    assert rows["Method"] == [str(s) for s in sizes]
+    for learner in TINY["learners"]:
+        for col, size in enumerate(sizes):
+            ev = read_eval(
+                built
+                / "results"
+                / "sweeps"
+                / "library_size"
+                / f"size~{size}"
+                / learner
+                / "eval.json"
+            )
+            assert rows[LABELS[learner]][col] == f"{ev['test_loss']:.3f}"
+
+
+def test_online_rates_are_those_of_the_runs(built, summary):
+    rows = first_table(summary, "## The measured online pipeline")
+    runs = pd.read_csv(built / "results" / "tables" / "online.csv")
+    selectors = [*TINY["learners"], *TINY["motion"]["online"]["baselines"]]
+    for method in selectors:
+        r = runs[runs["method"] == method]
+        assert len(r) == TINY["motion"]["online"]["n_problems"]
+        success, fallback = rows[LABELS[method]][:2]
+        assert success == f"{r['success'].mean():.2f}"
+        assert fallback == f"{r['fallback_ran'].mean():.2f}"
+    assert rows["PRM* from scratch"][1] == "-"  # a planner has no fallback
+
+
+def test_sweep_cells_are_means_over_seeds_of_the_cell_evaluations(built, summary):
+    rows = first_table(summary, "### `eps`")
+    sweep = TINY["sweeps"]["eps"]
+    for col, value in enumerate(sweep["values"]):
+        cell = pd.read_csv(built / "results" / "sweeps" / "eps" / f"eps~{value}" / "evals.csv")
+        for learner in sweep["learners"]:
+            losses = cell.loc[cell["learner"] == learner, "test_loss"].to_numpy()
+            assert len(losses) == len(TINY["synthetic"]["seeds"])
+            expected = f"{losses.mean():.3f} ± {losses.std(ddof=1):.3f}"
+            assert rows[LABELS[learner]][col] == expected
+
+
+def test_every_linked_file_exists_and_no_tracker_words(built, summary):
+    links = re.findall(r"\]\(([^)]+)\)", summary)
+    assert len(links) > 20
+    for link in links:
+        assert (built / "results" / link).is_file(), link
+    for heading in ("## Synthetic study", "## Motion study", "## Library-size", "## Sweeps"):
+        assert heading in summary
+    assert not re.search(r"\bissue\b", summary, re.IGNORECASE)

@@ -1,0 +1,551 @@
+"""The Snakemake workflow end to end on a tiny config in a temporary folder."""
+
+import copy
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from workflow.utils import (
+    REPO,
+    compare_outputs,
+    make_workdir,
+    planned_jobs,
+    run_snakemake,
+    write_config,
+)
+
+# Every test of the tiny build runs on one xdist worker, so the study is built once.
+pytestmark = [pytest.mark.workflow, pytest.mark.xdist_group("tiny_build")]
+
+TINY = yaml.safe_load((REPO / "tests" / "data" / "tiny_config.yaml").read_text())
+
+
+# The fixture `built` (the tiny study, built once per session) is in conftest.py.
+
+
+def jobs_after(built, change):
+    """Jobs a dry run plans once ``change(cfg)`` edits a copy of the tiny config (restored)."""
+    cfg = copy.deepcopy(TINY)
+    change(cfg)
+    write_config(built, cfg)
+    try:
+        return planned_jobs(built)
+    finally:
+        write_config(built, TINY)
+
+
+def test_every_target_is_built_with_the_documented_layout(built):
+    res = built / "results"
+    for name in ("table1_synthetic", "table2_ablation"):
+        for suffix in (".csv", ".md", "_vs_paper.md", "_fit_seconds.csv"):
+            assert (res / "tables" / f"{name}{suffix}").stat().st_size > 0
+    for fig in ("figure1", "synthetic_losses"):
+        for ext in ("png", "pdf"):
+            assert (res / "figures" / f"{fig}.{ext}").stat().st_size > 1000
+    with np.load(res / "synthetic" / "noisy" / "seed1" / "data.npz") as z:
+        for key in (
+            "primitives_raw",
+            "primitives",
+            "train_raw",
+            "train_X",
+            "train_cost",
+            "test_raw",
+            "test_X",
+            "test_cost",
+        ):
+            assert key in z.files
+        assert z["train_X"].shape == (60, 5) and z["test_cost"].shape == (30, 4)
+    with np.load(res / "synthetic" / "edges20" / "seed0" / "data.npz") as z:
+        assert np.isnan(z["train_cost"]).sum() == 60 * 4 - 48
+    for learner in TINY["learners"]:
+        ev = json.loads((res / "synthetic" / "basic" / "seed0" / learner / "eval.json").read_text())
+        for key in ("train_loss", "test_loss", "test_accuracy", "fit_seconds"):
+            assert np.isfinite(ev[key])
+        assert ev["learner"] == learner and ev["seed"] == 0
+    table = pd.read_csv(res / "tables" / "table1_synthetic.csv")
+    assert set(table["learner"]) == set(TINY["learners"])
+    assert set(table["dataset"]) == {"basic", "noisy"}
+    assert (table["n_seeds"] == 2).all()
+    for col in ("learner", "dataset", "test_loss_mean", "test_loss_std", "n_seeds"):
+        assert col in table.columns
+
+
+def test_table_equals_the_saved_evaluations(built):
+    """The table is the mean/std of the eval.json files, recomputed here independently."""
+    table = pd.read_csv(built / "results" / "tables" / "table1_synthetic.csv")
+    for row in table.itertuples():
+        vals = [
+            json.loads(
+                (
+                    built
+                    / "results"
+                    / "synthetic"
+                    / row.dataset
+                    / f"seed{s}"
+                    / row.learner
+                    / "eval.json"
+                ).read_text()
+            )["test_loss"]
+            for s in TINY["synthetic"]["seeds"]
+        ]
+        assert row.test_loss_mean == pytest.approx(np.mean(vals), rel=1e-5)
+        assert row.test_loss_std == pytest.approx(np.std(vals, ddof=1), rel=1e-5, abs=1e-9)
+
+
+def test_eval_loss_matches_the_saved_model_and_data(built):
+    """Recompute a test loss from model.npz and data.npz alone."""
+    from primsel.selection import load_learner
+    from primsel.selection.evaluation import adaptation_loss
+
+    d = built / "results" / "synthetic" / "noisy" / "seed1"
+    model = load_learner(d / "kissme_local" / "model.npz")
+    with np.load(d / "data.npz") as z:
+        loss = adaptation_loss(z["test_cost"], model.select(z["test_X"]))["loss"]
+    ev = json.loads((d / "kissme_local" / "eval.json").read_text())
+    assert ev["test_loss"] == pytest.approx(loss, rel=1e-12)
+
+
+def test_second_run_has_nothing_to_do(built):
+    assert planned_jobs(built) == []
+
+
+def test_changing_one_learner_parameter_reruns_only_its_jobs(built):
+    def change(cfg):
+        cfg["learner_params"]["kissme_local"]["reg"] = 0.2
+
+    jobs = jobs_after(built, change)
+    fits = sorted(w for r, w in jobs if r == "fit_learner")
+    assert fits == [
+        "dataset=basic, learner=kissme_local",
+        "dataset=edges20, learner=kissme_local",
+        "dataset=noisy, learner=kissme_local",
+    ]
+    assert [w for r, w in jobs if r == "motion_fit_learner"] == ["learner=kissme_local"]
+    assert {r for r, _ in jobs} == {
+        "fit_learner",
+        "motion_fit_learner",
+        "synthetic_table",
+        "motion_table",
+        "speedup",
+        "synthetic_bar_chart",
+        "sweep_cell",  # the tiny eps and budget sweeps evaluate kissme_local too
+        "sweep_table",
+        "motion_baselines",  # measures every learner's selection time
+        "motion_topk",
+        "scaling_fit_learner",
+        "scaling_table",
+        "motion_online_run",
+        "motion_online_table",
+        # report rules render from the data files above
+        "speedup_report",
+        "motion_baselines_report",
+        "motion_topk_report",
+        "scaling_report",
+        "motion_online_report",
+        "summary",
+        "all",
+    }
+    sizes = TINY["motion"]["scaling"]["sizes"]
+    assert sorted(w for r, w in jobs if r == "scaling_fit_learner") == sorted(
+        f"size={s}, learner=kissme_local" for s in sizes
+    )
+    assert [w for r, w in jobs if r == "motion_online_run"] == ["method=kissme_local"]
+
+
+def test_changing_eps_reruns_the_split_and_what_depends_on_it(built):
+    def change(cfg):
+        cfg["near_far"]["eps"] = 0.3
+
+    jobs = jobs_after(built, change)
+    rules = {r for r, _ in jobs}
+    assert "synthetic_dataset" not in rules
+    assert {"near_far_split", "fit_learner", "figure1"} <= rules
+    assert sum(r == "near_far_split" for r, _ in jobs) == 3
+    assert "motion_near_far_split" in rules
+    # the expensive motion steps do not depend on eps
+    assert not rules & {
+        "motion_problems",
+        "motion_plan_shard",
+        "motion_costs_shard",
+        "scaling_costs_shard",
+        "motion_sweep_data",
+    }
+    # the budget sweep refits on its unchanged costs
+    assert ("sweep_cell", "sweep=adapt_budget, cell=max_rounds~5") in jobs
+
+
+@pytest.mark.parametrize(
+    "mutate, key",
+    [
+        (lambda c: c["synthetic"].update(n_primitives=-3), "n_primitives"),
+        (lambda c: c["synthetic"].update(seeds="zero"), "seeds"),
+        (lambda c: c["near_far"].update(eps=-0.1), "eps"),
+        (lambda c: c["synthetic"]["datasets"]["basic"].update(alpha=0), "alpha"),
+        (lambda c: c["synthetic"]["datasets"]["basic"].update(n_train=0), "n_train"),
+        (lambda c: c.update(learners=["random", "lmnn"]), "learners"),
+        (lambda c: c["synthetic"]["tables"].update(table1_synthetic=["basic", "nosiy"]), "nosiy"),
+        (lambda c: c["learner_params"]["lmnn_global"].update(mu_typo=1), "mu_typo"),
+        (lambda c: c["synthetic"]["datasets"]["basic"].update(n_test=0), "n_test"),
+        (lambda c: c["motion"]["pools"].update(library=50), "library_candidates"),
+        (lambda c: c["motion"]["planning"].update(time_limit_s=0), "time_limit_s"),
+        (lambda c: c["motion"].update(edges_per_problem=9), "edges_per_problem"),
+        (lambda c: c["motion"]["adapt"].update(n_trials=0), "n_trials"),
+        (lambda c: c["sweeps"]["eps"].update(param="epsilon"), "param"),
+        (lambda c: c["sweeps"]["eps"].update(values="0.1,0.2"), "values"),
+        (lambda c: c["motion"]["scaling"].update(sizes=[3, 40]), "motion.scaling.sizes"),
+        (lambda c: c["motion"]["online"].update(n_problems=0), "n_problems"),
+        (lambda c: c["motion"]["online"].update(n_problems=50), "motion.online.n_problems"),
+        (lambda c: c["motion_sweeps"]["adapt_budget"].update(param="budget"), "param"),
+        (lambda c: c["motion_sweeps"]["adapt_budget"].update(n_test=99), "n_test"),
+        (lambda c: c["motion_sweeps"]["adapt_budget"].update(values=[2.5]), "integers"),
+        (lambda c: c["motion_sweeps"].update(eps=c["motion_sweeps"]["adapt_budget"]), "taken"),
+    ],
+)
+def test_invalid_config_fails_before_any_job_with_the_key(tmp_path, mutate, key):
+    cfg = copy.deepcopy(TINY)
+    mutate(cfg)
+    work = make_workdir(tmp_path, cfg)
+    proc = run_snakemake(work, check=False)
+    assert proc.returncode != 0
+    assert key in proc.stdout + proc.stderr
+    assert not (work / "results").exists()
+
+
+def test_sweep_table_and_adding_a_value_runs_only_its_cell(built):
+    table = pd.read_csv(built / "results" / "sweeps" / "eps" / "table.csv")
+    assert sorted(table["value"].unique()) == [0.0, 0.2]
+    assert set(table["learner"]) == {"euclidean", "kissme_local"}
+    assert (table["n_seeds"] == 2).all()
+    cells = pd.read_csv(built / "results" / "sweeps" / "eps" / "eps~0.2" / "evals.csv")
+    assert len(cells) == 2 * 2 and (cells["value"] == 0.2).all()
+    # Euclidean does not use the split: eps cannot change its loss
+    e = table[table["learner"] == "euclidean"]["test_loss_mean"].to_numpy()
+    assert e[0] == pytest.approx(e[1])
+
+    def change(cfg):
+        cfg["sweeps"]["eps"]["values"].append(0.5)
+
+    jobs = jobs_after(built, change)
+    assert jobs == sorted(
+        [
+            ("sweep_cell", "sweep=eps, cell=eps~0.5"),
+            ("sweep_table", "sweep=eps"),
+            ("summary", ""),
+            ("all", ""),
+        ]
+    )
+
+
+# --------------------------------------------------------------------------- motion study
+
+
+def test_motion_outputs_have_the_documented_layout(built):
+    m = TINY["motion"]
+    res = built / "results"
+    for path in (
+        "tables/table3_motion.csv",
+        "tables/table3_motion.md",
+        "tables/table3_motion_vs_paper.md",
+        "tables/speedup.csv",
+        "tables/speedup.md",
+        "figures/figure2.png",
+        "figures/figure2.pdf",
+        "figures/speedup.png",
+        "figures/adaptation_histogram.png",
+        "motion/adaptation_report.md",
+        "tables/table3_baselines.md",
+        "tables/topk.md",
+        "figures/topk.png",
+    ):
+        assert (res / path).stat().st_size > 0, path
+    k, n_train, n_test = m["pools"]["library"], m["pools"]["train"], m["pools"]["test"]
+    with np.load(res / "motion" / "seed0" / "data.npz") as z:
+        assert z["primitives"].shape == (k, 100)
+        assert z["train_X"].shape == (n_train, 100) and z["test_X"].shape == (n_test, 100)
+        assert z["test_cost"].shape == (n_test, k) and not np.isnan(z["test_cost"]).any()
+        # each training problem has exactly edges_per_problem edges
+        assert np.all((~np.isnan(z["train_cost"])).sum(axis=1) == m["edges_per_problem"])
+        costs = z["test_cost"]
+        assert np.all((costs >= 0) & (costs <= 1))
+        # a failure rate over n_trials trials is a multiple of 1 / n_trials
+        np.testing.assert_allclose(
+            costs * m["adapt"]["n_trials"], np.round(costs * m["adapt"]["n_trials"]), atol=1e-9
+        )
+        assert z["primitive_path_offsets"].shape == (k + 1,)
+        assert np.all(z["primitives"] >= 0)
+    table = pd.read_csv(res / "tables" / "table3_motion.csv")
+    assert set(table["learner"]) == set(TINY["learners"])
+    for row in table.itertuples():
+        ev = json.loads((res / "motion" / "seed0" / row.learner / "eval.json").read_text())
+        assert row.test_loss_mean == pytest.approx(ev["test_loss"], rel=1e-5, abs=1e-9)
+
+
+def test_motion_library_paths_are_collision_free_in_their_problems(built):
+    from primsel.motion.arm import path_is_free
+    from primsel.motion.problems import unpack_paths
+    from primsel.motion.study import library_problems, make_arm
+
+    with np.load(built / "results" / "motion" / "seed0" / "library.npz") as z:
+        lib = {k: z[k] for k in z.files}
+    arm = make_arm(TINY["motion"]["arm"])
+    paths = unpack_paths(lib["path_points"], lib["path_offsets"])
+    for path, prob in zip(paths, library_problems(lib), strict=True):
+        assert path is not None
+        np.testing.assert_allclose(path[0], arm.start_q)
+        np.testing.assert_allclose(path[-1], arm.goal_q)
+        assert path_is_free(
+            path, TINY["motion"]["adapt"]["resolution"], arm.lengths, prob.centres, prob.radii
+        )
+
+
+def test_motion_shard_count_does_not_change_the_costs(built, tmp_path):
+    """Rerun the cost matrices with other shard counts: identical numbers."""
+    work = make_workdir(tmp_path, copy.deepcopy(TINY))
+    src = built / "results" / "motion" / "seed0"
+    dst = work / "results" / "motion" / "seed0"
+    dst.mkdir(parents=True)
+    for name in ("problems.npz", "problems_summary.json", "library.npz", "planning_summary.json"):
+        shutil.copy(src / name, dst / name)
+    cfg = copy.deepcopy(TINY)
+    cfg["motion"]["adapt"]["shards"] = 3
+    write_config(work, cfg)
+    run_snakemake(
+        work,
+        "results/motion/seed0/data.npz",
+        "--allowed-rules",
+        "motion_costs_shard",
+        "motion_data",
+    )
+    with np.load(src / "data.npz") as a, np.load(dst / "data.npz") as b:
+        for key in ("train_cost", "test_cost", "train_mean_checks", "test_mean_checks"):
+            np.testing.assert_array_equal(a[key], b[key])
+
+
+def test_editing_a_learner_module_reruns_exactly_its_jobs(built):
+    """Package code is a declared input: editing lmnn.py reruns the LMNN jobs only."""
+    env = json.loads((built / ".env.json").read_text())
+    path = Path(env["PYTHONPATH"]) / "primsel" / "selection" / "lmnn.py"
+    original = path.read_text()
+    path.write_text(original + "\n# an edit\n")
+    try:
+        jobs = planned_jobs(built)
+    finally:
+        path.write_text(original)
+    fits = {w for r, w in jobs if r in ("fit_learner", "motion_fit_learner")}
+    assert fits == {
+        f"dataset={d}, learner={lr}"
+        for d in ("basic", "noisy", "edges20")
+        for lr in ("lmnn_global", "lmnn_local")
+    } | {"learner=lmnn_global", "learner=lmnn_local"}
+    rules = {r for r, _ in jobs}
+    assert not rules & {
+        "synthetic_dataset",
+        "near_far_split",
+        "motion_costs_shard",
+        "motion_plan_shard",
+    }
+    assert "figure1" in rules  # the tiny figure 1 draws lmnn_global
+    assert planned_jobs(built) == []
+
+
+def test_two_clean_runs_give_identical_outputs(built, tmp_path):
+    """A second clean run, on 1 core instead of 2: identical tables, data and models."""
+    work = make_workdir(tmp_path, copy.deepcopy(TINY))
+    run_snakemake(work, "--cores", "1")
+    assert compare_outputs(built, work) > 100
+
+
+def test_baseline_rows_recomputed_from_saved_arrays(built):
+    """The full-scan row of the baselines table, recomputed from data.npz alone."""
+    from primsel.motion.problems import unpack_paths, unpack_problems
+    from primsel.motion.study import make_arm
+    from primsel.selection.evaluation import adaptation_loss
+    from primsel.selection.registry import make_selector
+
+    table = pd.read_csv(built / "results" / "tables" / "table3_baselines.csv").set_index("method")
+    assert {"nca_global", "lightning", "fullscan", *TINY["learners"]} <= set(table.index)
+    assert not table.loc["fullscan", "from_paper"] and table.loc["euclidean", "from_paper"]
+    with np.load(built / "results" / "motion" / "seed0" / "data.npz") as z:
+        d = {k: z[k] for k in z.files}
+    paths = unpack_paths(d["primitive_path_points"], d["primitive_path_offsets"])
+    problems = unpack_problems(d["test_centres"], d["test_radii"], d["test_counts"])
+    idx, invalid, _ = make_selector("fullscan").select_problems(
+        paths, problems, make_arm(TINY["motion"]["arm"])
+    )
+    assert table.loc["fullscan", "test_loss"] == pytest.approx(
+        adaptation_loss(d["test_cost"], np.asarray(idx))["loss"], abs=1e-12
+    )
+    # a problem where some library path is already free gets a free path from the full scan
+    free_somewhere = (d["test_cost"] == 0).any(axis=1) & ~d["test_colliding"].all(axis=1)
+    assert np.all(invalid[free_somewhere] == 0)
+
+
+def test_topk_failure_falls_with_k_and_matches_the_costs(built):
+    """P(all k fail) from the saved costs and models, recomputed here for one learner."""
+    from primsel.selection import load_learner
+
+    topk = pd.read_csv(built / "results" / "tables" / "topk.csv")
+    for _, g in topk.groupby("learner"):
+        assert np.all(np.diff(g.sort_values("k")["failure_rate"].to_numpy()) <= 1e-12)
+    d = built / "results" / "motion" / "seed0"
+    with np.load(d / "data.npz") as z:
+        cost, X = z["test_cost"], z["test_X"]
+    ranking = load_learner(d / "euclidean" / "model.npz").select_topk(X, 2)
+    rows = np.arange(len(cost))
+    expect = np.mean(cost[rows, ranking[:, 0]] * cost[rows, ranking[:, 1]])
+    got = topk[(topk["learner"] == "euclidean") & (topk["k"] == 2)]["failure_rate"].item()
+    assert got == pytest.approx(expect, abs=1e-12)
+
+
+# --------------------------------------------------------------------------- library scaling
+
+
+def test_library_sizes_are_prefixes_of_one_pool_with_their_own_edges(built):
+    res = built / "results"
+    sizes = TINY["motion"]["scaling"]["sizes"]
+    main_size = TINY["motion"]["pools"]["library"]
+    edges = TINY["motion"]["edges_per_problem"]
+    with np.load(res / "motion" / "seed0" / "data.npz") as z:
+        main = dict(z)
+    with np.load(res / "motion" / "seed0" / "pool.npz") as z:
+        pool_X = z["X"]
+    assert pool_X.shape[0] == max(sizes)
+    for size in sizes:
+        with np.load(res / "sweeps" / "library_size" / f"size~{size}" / "data.npz") as z:
+            cell = dict(z)
+        np.testing.assert_array_equal(cell["primitives"], pool_X[:size])
+        assert cell["test_cost"].shape == (main["test_cost"].shape[0], size)
+        assert not np.isnan(cell["test_cost"]).any()
+        # the columns the main library has are the main study's costs
+        k = min(size, main_size)
+        np.testing.assert_array_equal(cell["test_cost"][:, :k], main["test_cost"][:, :k])
+        # every training problem has its edges among this size's primitives
+        known = ~np.isnan(cell["train_cost"])
+        assert (known.sum(axis=1) == min(edges, size)).all()
+        if size == main_size:  # the main size is the main study, array for array
+            assert sorted(cell) == sorted(main)
+            for key, value in main.items():
+                np.testing.assert_array_equal(cell[key], value, err_msg=key)
+
+
+def test_scaling_table_recomputed_from_the_saved_arrays(built):
+    from primsel.selection import load_learner
+    from primsel.selection.evaluation import adaptation_loss
+
+    d = built / "results" / "sweeps" / "library_size"
+    table = pd.read_csv(d / "table.csv")
+    sizes = TINY["motion"]["scaling"]["sizes"]
+    assert set(table["size"]) == set(sizes)
+    assert set(table["method"]) == {*TINY["learners"], "fullscan"}
+    best = table.groupby("size")["best_cost"].first().loc[sorted(sizes)].to_numpy()
+    assert np.all(np.diff(best) <= 1e-12), "a larger library cannot have a worse best primitive"
+    times = pd.read_csv(d / "selection_time.csv")
+    assert len(times) == len(table) and (times["single_median_s"] > 0).all()
+    for size in sizes:
+        with np.load(d / f"size~{size}" / "data.npz") as z:
+            X, cost = z["test_X"], z["test_cost"]
+        for learner in ("euclidean", "lmnn_local"):
+            sel = load_learner(d / f"size~{size}" / learner / "model.npz").select(X)
+            row = table[(table["size"] == size) & (table["method"] == learner)].iloc[0]
+            assert row["test_loss"] == pytest.approx(adaptation_loss(cost, sel)["loss"])
+            assert row["best_cost"] == pytest.approx(cost.min(axis=1).mean())
+
+
+def test_adding_a_library_size_runs_only_its_jobs(built):
+    def change(cfg):
+        cfg["motion"]["scaling"]["sizes"].append(4)  # below the largest: no new test columns
+
+    jobs = jobs_after(built, change)
+    shards = TINY["motion"]["adapt"]["shards"]
+    expected = [
+        *[("scaling_costs_shard", f"split=train, size=4, shard={s}") for s in range(shards)],
+        ("scaling_data", "size=4"),
+        ("scaling_near_far_split", "size=4"),
+        *[("scaling_fit_learner", f"size=4, learner={name}") for name in TINY["learners"]],
+        ("scaling_table", ""),
+        ("scaling_report", ""),
+        ("summary", ""),
+        ("all", ""),
+    ]
+    assert jobs == sorted(expected)
+
+
+# --------------------------------------------------------------------------- motion sweeps
+
+
+def test_motion_sweep_at_the_study_budget_reproduces_its_costs(built):
+    res = built / "results"
+    sweep = TINY["motion_sweeps"]["adapt_budget"]
+    n_train, n_test = sweep["n_train"], sweep["n_test"]
+    with np.load(res / "motion" / "seed0" / "data.npz") as z:
+        main = dict(z)
+    study_budget = TINY["motion"]["adapt"]["max_rounds"]
+    assert study_budget in sweep["values"]
+    for value in sweep["values"]:
+        with np.load(res / "sweeps" / "adapt_budget" / f"max_rounds~{value}" / "data.npz") as z:
+            cell = dict(z)
+        assert cell["test_cost"].shape == (n_test, main["test_cost"].shape[1])
+        np.testing.assert_array_equal(cell["primitives"], main["primitives"])
+        if value == study_budget:
+            np.testing.assert_array_equal(cell["test_cost"], main["test_cost"][:n_test])
+            np.testing.assert_array_equal(cell["train_cost"], main["train_cost"][:n_train])
+    table = pd.read_csv(res / "sweeps" / "adapt_budget" / "table.csv")
+    assert set(table["learner"]) == set(sweep["learners"])
+    assert sorted(table["value"]) == sorted(sweep["values"] * len(sweep["learners"]))
+
+
+def test_adding_a_motion_sweep_value_runs_only_its_cell(built):
+    def change(cfg):
+        cfg["motion_sweeps"]["adapt_budget"]["values"].append(20)
+
+    jobs = jobs_after(built, change)
+    assert jobs == sorted(
+        [
+            ("motion_sweep_data", "sweep=adapt_budget, cell=max_rounds~20"),
+            ("sweep_cell", "sweep=adapt_budget, cell=max_rounds~20"),
+            ("sweep_table", "sweep=adapt_budget"),
+            ("summary", ""),
+            ("all", ""),
+        ]
+    )
+
+
+# --------------------------------------------------------------------------- online pipeline
+
+
+def test_online_pipeline_runs_with_its_fallback_and_the_summary_matches_the_runs(built):
+    res = built / "results"
+    n = TINY["motion"]["online"]["n_problems"]
+    selectors = [*TINY["learners"], *TINY["motion"]["online"]["baselines"]]
+    rows = pd.read_csv(res / "tables" / "online.csv")
+    assert set(rows["method"]) == {*selectors, "prmstar", "rrtconnect"}
+    assert (rows.groupby("method").size() == n).all()
+    flags = ["adapt_success", "fallback_ran", "fallback_success", "success"]
+    sel = rows[rows["method"].isin(selectors)]
+    assert set(sel[flags].stack().unique()) <= {True, False}  # planners leave them empty
+    sel = sel.astype({name: bool for name in flags})
+    # a failed adaptation, and only that, is planned from scratch
+    assert (sel["fallback_ran"] == ~sel["adapt_success"]).all()
+    assert sel["fallback_ran"].sum() > 0, "the tiny study must exercise the PRM* fallback"
+    assert (sel["success"] == (sel["adapt_success"] | sel["fallback_success"])).all()
+    # a selected path that is collision-free in the problem needs no adaptation: it succeeds
+    with np.load(res / "motion" / "seed0" / "data.npz") as z:
+        colliding = z["test_colliding"]
+    hit = colliding[sel["problem_id"].to_numpy(int), sel["selected"].to_numpy(int)]
+    assert sel["adapt_success"].to_numpy()[~hit].all()
+    assert not sel["adapt_success"].to_numpy()[hit].all()  # some adaptations fail
+    summary = pd.read_csv(res / "tables" / "online_summary.csv")
+    summary = summary[summary["problems"] == "all"].set_index("method")
+    prm = np.load(res / "motion" / "online" / "prmstar_online.npz")["total_s"]
+    for method in ("lmnn_local", "fullscan"):
+        run = np.load(res / "motion" / "online" / f"{method}_online.npz")
+        assert run["total_s"].shape == (n,)
+        assert summary.at[method, "speedup_vs_prmstar"] == pytest.approx(
+            prm.mean() / run["total_s"].mean()
+        )
+        assert summary.at[method, "fallback_rate"] == pytest.approx(run["fallback_ran"].mean())
