@@ -18,6 +18,7 @@ import numpy as np
 
 from primsel.motion.adaptation import AdaptParams, adaptation_diagnostics, failure_rates
 from primsel.motion.adaptation.reference import failure_rates_reference
+from primsel.motion.arm import DEFAULT_ARM
 from primsel.motion.planning import plan
 from primsel.motion.problems import ProblemSampler
 
@@ -28,6 +29,7 @@ def library(n_primitives: int, seed: int = 0):
     while len(paths) < n_primitives:
         r = plan(
             sampler.sample(seed, "bench-library", pid),
+            DEFAULT_ARM,
             seed=pid,
             termination="vertices",
             n_vertices=1500,

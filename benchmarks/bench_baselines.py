@@ -30,7 +30,8 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from primsel.extensions.collision_count import FullScanSelector, LightningSelector, NCASelector
-from primsel.motion.arm import DEFAULT_ARM, densify
+from primsel.motion.arm import DEFAULT_ARM
+from primsel.motion.collision import densify
 from primsel.motion.problems import ProblemSampler
 from primsel.selection import EuclideanSelector
 from primsel.selection.evaluation import adaptation_loss
@@ -76,6 +77,7 @@ def planned_paths(n, sampler):
     while len(out) < n:
         res = plan(
             sampler.sample(0, "bench-library", pid),
+            DEFAULT_ARM,
             seed=pid,
             termination="vertices",
             n_vertices=300,

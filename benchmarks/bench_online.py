@@ -51,7 +51,7 @@ def planned_library(n: int, n_vertices: int, seed: int):
     paths, probs, pid = [], [], 0
     while len(paths) < n:
         p = sampler.sample(seed, "bench-online-library", pid)
-        r = plan(p, seed=pid, termination="vertices", n_vertices=n_vertices)
+        r = plan(p, DEFAULT_ARM, seed=pid, termination="vertices", n_vertices=n_vertices)
         pid += 1
         if r.solved:
             paths.append(r.path)

@@ -9,6 +9,7 @@ import argparse
 
 import numpy as np
 
+from primsel.motion.arm import DEFAULT_ARM
 from primsel.motion.planning import plan
 from primsel.motion.problems import ProblemSampler
 
@@ -22,9 +23,9 @@ def main() -> None:
     rows = []
     for i in range(args.problems):
         p = sampler.sample(0, "bench-planning", i)
-        raw = plan(p, seed=i, time_limit_s=args.time, simplify=False)
-        simp = plan(p, seed=i, time_limit_s=args.time, simplify=True)
-        vx = plan(p, seed=i, termination="vertices", n_vertices=2000)
+        raw = plan(p, DEFAULT_ARM, seed=i, time_limit_s=args.time, simplify=False)
+        simp = plan(p, DEFAULT_ARM, seed=i, time_limit_s=args.time, simplify=True)
+        vx = plan(p, DEFAULT_ARM, seed=i, termination="vertices", n_vertices=2000)
         rows.append(
             (
                 p.n_obstacles,

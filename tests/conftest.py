@@ -36,7 +36,11 @@ def tiny_library():
     pid = 0
     while len(paths) < 4:
         r = plan(
-            sampler.sample(7, "test-library", pid), seed=pid, termination="vertices", n_vertices=400
+            sampler.sample(7, "test-library", pid),
+            Arm(),
+            seed=pid,
+            termination="vertices",
+            n_vertices=400,
         )
         pid += 1
         if r.solved:

@@ -20,7 +20,7 @@ set-resources:
   motion_costs_shard:
     mem_mb: 3000
     runtime: 30
-  motion_adaptation_report:
+  motion_adaptation_diagnostics:
     cpus_per_task: 2
     runtime: 20
   fit_learner:
@@ -61,6 +61,7 @@ groups:
   motion_online_table: summaries
   motion_online_report: summaries
   summary: summaries
+  motion_adaptation_report: summaries
   sweep_table: summaries
 group-components:
   synthetic: 8

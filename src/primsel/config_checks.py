@@ -12,6 +12,7 @@ import difflib
 import inspect
 import re
 
+from primsel.motion.domain import ADAPT_KEYS, DEFAULT_DOMAIN
 from primsel.selection.registry import PAPER_LEARNERS, selector_class
 
 
@@ -297,6 +298,13 @@ def check_motion_sweeps(sweeps: dict, motion: dict, synthetic_sweeps: dict) -> N
                     f"({pools[split]})"
                 )
         param, values = sweep["param"], sweep["values"]
+        domain = motion.get("domain", DEFAULT_DOMAIN)
+        if param in set().union(*ADAPT_KEYS.values()) - set(ADAPT_KEYS[domain]):
+            raise ConfigError(
+                f"{key}.param: motion.domain {domain} does not read motion.adapt.{param} "
+                f"(every cell would have the same costs); its adaptation reads "
+                f"{', '.join(ADAPT_KEYS[domain])}"
+            )
         if param in MOTION_INTEGER_PARAMS and any(float(v) != int(v) for v in values):
             raise ConfigError(f"{key}.values: {param} takes integers, got {values}")
         low = {"n_trials": 1, "edges_per_problem": 1, "length_cap": 1}.get(param, 0)

@@ -12,7 +12,8 @@ from primsel.extensions.collision_count import (
     FullScanSelector,
     LightningSelector,
 )
-from primsel.motion.arm import Arm, path_collision_mask
+from primsel.motion.arm import Arm
+from primsel.motion.collision import path_collision_mask
 from primsel.motion.problems import Problem, ProblemSampler
 from primsel.selection import LEARNERS
 from primsel.selection.registry import SELECTORS, make_selector

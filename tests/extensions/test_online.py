@@ -14,12 +14,14 @@ from primsel.extensions.online import (
     run_online,
     run_planner_baseline,
     speedup_interval,
+    study_inputs,
     summarize,
 )
 from primsel.io import write_csv
 from primsel.motion.adaptation import AdaptParams
-from primsel.motion.arm import path_is_free
+from primsel.motion.collision import path_is_free
 from primsel.motion.planning import plan
+from primsel.motion.point_robot import PointDiscDomain
 from primsel.motion.problems import Problem, features
 from primsel.report.online import online_markdown, outcomes, plot_online_times
 from primsel.selection import EuclideanSelector
@@ -121,7 +123,7 @@ def test_collision_count_adapter_matches_select_problems(tiny_library, arm):
     ids = np.arange(100, 100 + len(problems))
     for selector in (FullScanSelector(), LightningSelector(n_candidates=2, random_state=4)):
         want, _, _ = selector.select_problems(paths, problems, arm, query_ids=ids)
-        fn = make_select_fn(selector, paths=paths, problems=problems, arm=arm, query_ids=ids)
+        fn = make_select_fn(selector, paths=paths, problems=problems, domain=arm, query_ids=ids)
         np.testing.assert_array_equal([fn(i) for i in range(len(problems))], want)
 
 
@@ -188,6 +190,80 @@ def test_bad_inputs(hand_case, arm):
         run_online(lambda i: 0, problems, None, None, paths, arm, plan_time_s=0)
     with pytest.raises(ValueError, match="fallback_vertices"):
         run_online(lambda i: 0, problems, None, None, paths, arm, fallback_vertices=2)
+
+
+# --------------------------------------------------------------------------- another domain
+
+
+@pytest.fixture(scope="module")
+def point_case():
+    """The point robot with two library paths (straight; bent through (0, 0.6)) and three
+    problems: 0 a disc far below (both paths free); 1 a disc of radius 0.5 at the origin,
+    which the straight path crosses and the bent one clears (its distance to the centre
+    is 0.6 / sqrt(1.36) > 0.5); 2 a disc around the start (nothing solves it)."""
+    point = PointDiscDomain()
+    straight = np.stack([point.start_q, point.goal_q])
+    bent = np.array([[-1.0, 0.0], [0.0, 0.6], [1.0, 0.0]])
+    problems = [
+        Problem(np.array([[0.0, -0.9]]), np.array([0.1])),
+        Problem(np.array([[0.0, 0.0]]), np.array([0.5])),
+        Problem(np.array([[-1.0, 0.0]]), np.array([0.1])),
+    ]
+    return point, [straight, bent], problems
+
+
+def test_online_pipeline_runs_on_the_point_domain(point_case):
+    point, paths, problems = point_case
+    out = run_online(
+        lambda i: 1, problems, None, None, paths, point, return_paths=True, fallback_vertices=200
+    )
+    np.testing.assert_array_equal(out["adapt_success"], [True, True, False])
+    np.testing.assert_array_equal(out["adapt_rounds"][:2], [0, 0])
+    np.testing.assert_array_equal(out["fallback_ran"], [False, False, True])
+    np.testing.assert_array_equal(out["success"], [True, True, False])
+    assert np.isclose(out["path_length"][0], 2 * np.sqrt(1 + 0.6**2))
+    for i in (0, 1):
+        path = out["paths"][i]
+        np.testing.assert_array_equal(path[[0, -1]], paths[1][[0, -1]])
+        d = np.linalg.norm(path[:, None] - problems[i].centres[None], axis=2)
+        assert np.all(d >= problems[i].radii)
+    # the straight path in problem 1 must be adapted or replanned around the disc
+    straight = run_online(
+        lambda i: 0, problems[1:2], None, None, paths, point, fallback_vertices=200
+    )
+    assert straight["success"][0] and straight["path_length"][0] > 2.0
+    rrt = run_planner_baseline(problems, point, "rrtconnect", 5.0)
+    np.testing.assert_array_equal(rrt["success"], [True, True, False])
+
+
+def test_collision_count_selectors_need_the_planar_arm(point_case):
+    point, paths, problems = point_case
+    with pytest.raises(ValueError, match="selector fullscan needs the planar_arm domain"):
+        run_online(FullScanSelector(), problems, None, None, paths, point)
+    with pytest.raises(ValueError, match="motion.domain: planar_arm"):
+        make_select_fn(
+            LightningSelector(n_candidates=1), paths=paths, problems=problems, domain=point
+        )
+
+
+def test_study_inputs_unpack_through_the_domain(point_case):
+    point, paths, problems = point_case
+    packed = point.pack_problems(problems)
+    data = {
+        "test_X": np.arange(12.0).reshape(3, 4),
+        **{f"test_{k}": v for k, v in packed.items() if k != "n_rejected"},
+        "test_cost": np.zeros((3, 2)),
+        **{f"primitive_{k}": v for k, v in point.pack_paths(paths).items()},
+    }
+    d = study_inputs(data, 2, point)
+    np.testing.assert_array_equal(d["problem_ids"], [0, 1])
+    assert len(d["problems"]) == 2
+    np.testing.assert_array_equal(d["X"], data["test_X"][:2])
+    for p, q in zip(d["problems"], problems, strict=False):
+        np.testing.assert_array_equal(p.centres, q.centres)
+        np.testing.assert_array_equal(p.radii, q.radii)
+    for p, q in zip(d["paths"], paths, strict=True):
+        np.testing.assert_array_equal(p, q)
 
 
 # --------------------------------------------------------------------------- tables, figure

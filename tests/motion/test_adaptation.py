@@ -10,7 +10,7 @@ from primsel.motion.adaptation import (
     failure_rates,
 )
 from primsel.motion.adaptation.reference import densify_np, failure_rates_reference
-from primsel.motion.arm import densify, path_is_free
+from primsel.motion.collision import densify, path_is_free
 from primsel.motion.problems import Problem
 
 FAST = AdaptParams(max_rounds=15)

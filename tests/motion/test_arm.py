@@ -3,15 +3,17 @@ import math
 import numpy as np
 import pytest
 
-from primsel.motion.arm import (
-    Arm,
+from primsel.motion.arm import Arm
+from primsel.motion.collision import (
     configs_collide,
     densify,
-    joint_positions,
-    link_collisions,
     motion_collides,
     obstacle_tables,
     path_is_free,
+)
+from primsel.motion.geometry import (
+    joint_positions,
+    link_collisions,
     segment_point_distance,
     sincos_np,
 )

@@ -3,13 +3,22 @@
 import numpy as np
 import pytest
 
+from primsel.codebase import direct_imports
 from primsel.motion.adaptation import AdaptParams
 from primsel.motion.arm import Arm
-from primsel.motion.domain import MotionDomain, as_domain, domain_config, make_domain
-from primsel.motion.planar_arm import PlanarArmDomain
+from primsel.motion.costs import cost_shard
+from primsel.motion.domain import (
+    ADAPT_KEYS,
+    ARM_DOMAINS,
+    MotionDomain,
+    as_domain,
+    domain_config,
+    make_domain,
+)
+from primsel.motion.planar_arm import PlanarArmDomain, arm_of
 from primsel.motion.planning import plan
 from primsel.motion.problems import ProblemSampler, feature_grid, features
-from primsel.motion.study import cost_shard, pool_problems, sample_pools
+from primsel.motion.study import pool_problems, sample_pools
 
 ARM = {"link_lengths": [0.3, 0.25, 0.25, 0.2], "start": [0.5, -0.5, 0, 0], "goal": [2, 1, 0, 0]}
 PROBLEMS = {
@@ -76,3 +85,53 @@ def test_costs_through_the_domain_equal_the_arm_kernel(tiny_library, arm):
         cost_shard(paths, problems, *pairs, domain=as_domain(arm), arm=arm, **kw)
     with pytest.raises(TypeError, match="motion domain or an Arm"):
         as_domain("arm")
+
+
+def test_every_domain_has_an_empty_problem_and_default_adaptation_settings(arm):
+    for d in (PlanarArmDomain(arm), make_domain({"domain": "point_disc"})):
+        empty = d.empty_problem()
+        assert d.path_is_valid(np.stack([d.start_q, d.goal_q]), empty, 0.05)
+        assert d.adapt_params().resolution > 0
+        # a motion.adapt section with only the keys the domain reads is enough
+        cfg = dict.fromkeys(ADAPT_KEYS[d.name], 1)
+        cfg.update(resolution=0.02, time_limit_s=None, length_cap=2.0)
+        params = d.adapt_params({k: v for k, v in cfg.items() if k in ADAPT_KEYS[d.name]})
+        assert params.resolution == 0.02 and params.max_rounds == 1
+    assert PlanarArmDomain(arm).adapt_params() == AdaptParams()
+
+
+def test_only_the_arm_domain_hands_out_the_compiled_arm(arm):
+    assert arm_of(arm, "x") is arm and arm_of(PlanarArmDomain(arm), "x") is arm
+    assert "planar_arm" in ARM_DOMAINS and "point_disc" not in ARM_DOMAINS
+    with pytest.raises(ValueError, match=r"the report needs the planar_arm domain .*point_disc"):
+        arm_of(make_domain({"domain": "point_disc"}), "the report")
+    with pytest.raises(TypeError, match="needs an Arm"):
+        arm_of(None, "the report")
+
+
+ARM_INTERNALS = (
+    "primsel.motion.arm",
+    "primsel.motion.geometry",
+    "primsel.motion.collision",
+    "primsel.motion.problems",
+    "primsel.motion.adaptation",
+    "primsel.motion.planar_arm",
+    "primsel.motion.point_robot",
+    "primsel.extensions.collision_count",
+)
+
+
+@pytest.mark.parametrize(
+    "module",
+    [
+        "primsel.motion.study",
+        "primsel.motion.costs",
+        "primsel.extensions.online.pipeline",
+        "primsel.extensions.online.study",
+        "primsel.extensions.online.stats",
+        "primsel.extensions.adaptation_sweep",
+    ],
+)
+def test_the_pipelines_reach_the_robot_through_the_seam_only(module):
+    reached = {m for m in direct_imports(module) if m.startswith(ARM_INTERNALS)}
+    assert not reached, f"{module} imports {sorted(reached)}"

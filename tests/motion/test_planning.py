@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from primsel.motion.arm import path_is_free
+from primsel.motion.collision import path_is_free
 from primsel.motion.planning import DEFAULT_RESOLUTION, plan
 
 

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from primsel.motion.arm import link_collisions
+from primsel.motion.geometry import link_collisions
 from primsel.motion.problems import (
     Problem,
     ProblemSampler,

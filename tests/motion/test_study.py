@@ -6,13 +6,9 @@ import numpy as np
 import pytest
 
 from primsel.motion.adaptation import AdaptParams
+from primsel.motion.costs import assemble_data, cost_pairs, cost_shard
 from primsel.motion.problems import pack_paths, pack_problems
-from primsel.motion.study import (
-    assemble_data,
-    cost_pairs,
-    cost_shard,
-    library_prefix,
-)
+from primsel.motion.study import library_prefix
 
 
 def fake_library(problems, paths, d=3):

@@ -1,7 +1,8 @@
-"""The motion rules run on a second robot: the point among discs (motion.domain point_disc).
+"""The workflow on a second robot: the point among discs (motion.domain point_disc).
 
-Only the motion study up to Table III and Figure 2 is built; the arm-only extensions
-(adaptation report, baselines, online pipeline, scaling, sweeps) are not requested.
+The default target builds every part the domain supports; the arm-only parts (the
+adaptation report, the collision-count selectors Lightning and the full scan) are left out,
+and the run says so.
 """
 
 import copy
@@ -12,6 +13,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from primsel.config_checks import ConfigError, check_motion_sweeps
 from workflow.utils import REPO, make_workdir, run_snakemake, small_config
 
 pytestmark = pytest.mark.workflow
@@ -30,6 +32,11 @@ def clearance(path, centres, radii, step=1e-3):
     return (np.linalg.norm(pts[:, None, :] - centres[None], axis=2) - radii[None]).min()
 
 
+def load(path):
+    with np.load(path) as z:
+        return {k: z[k] for k in z.files}
+
+
 @pytest.fixture(scope="module")
 def point_study(tmp_path_factory):
     cfg = small_config(copy.deepcopy(TINY))
@@ -40,16 +47,14 @@ def point_study(tmp_path_factory):
     m["scaling"]["sizes"] = [3, 4]
     m["online"]["n_problems"] = 4
     m["figure2"]["problem"] = 1
-    cfg["motion_sweeps"] = {}
     work = make_workdir(tmp_path_factory.mktemp("point"), cfg)
-    run_snakemake(work, "results/tables/table3_motion.csv", "results/figures/figure2.png")
-    return work, cfg
+    proc = run_snakemake(work)  # rule all
+    return work, cfg, proc.stdout + proc.stderr
 
 
 def test_library_paths_are_free_in_their_problems_by_fine_sampling(point_study):
-    work, cfg = point_study
-    with np.load(work / "results" / "motion" / "seed0" / "library.npz") as z:
-        lib = {k: z[k] for k in z.files}
+    work, cfg, _ = point_study
+    lib = load(work / "results" / "motion" / "seed0" / "library.npz")
     offsets = lib["path_offsets"]
     assert lib["path_points"].shape[1] == 2 and offsets.shape == (5,)
     for j in range(4):
@@ -65,11 +70,10 @@ def test_library_paths_are_free_in_their_problems_by_fine_sampling(point_study):
 
 
 def test_costs_are_failure_rates_and_the_table_has_every_learner(point_study):
-    work, cfg = point_study
+    work, cfg, _ = point_study
     n_trials = cfg["motion"]["adapt"]["n_trials"]
-    with np.load(work / "results" / "motion" / "seed0" / "data.npz") as z:
-        test_cost, train_cost = z["test_cost"], z["train_cost"]
-        colliding = z["test_colliding"]
+    data = load(work / "results" / "motion" / "seed0" / "data.npz")
+    test_cost, train_cost, colliding = data["test_cost"], data["train_cost"], data["test_colliding"]
     assert test_cost.shape == (6, 4) and not np.isnan(test_cost).any()
     known = train_cost[~np.isnan(train_cost)]
     assert known.size == 6 * cfg["motion"]["edges_per_problem"]
@@ -90,4 +94,60 @@ def test_costs_are_failure_rates_and_the_table_has_every_learner(point_study):
         "test": 6,
     }
     assert (work / "results" / "figures" / "figure2.png").stat().st_size > 10_000
-    assert not (work / "results" / "motion" / "adaptation_report.md").exists()
+
+
+def test_the_arm_only_parts_are_left_out_and_the_run_says_so(point_study):
+    work, cfg, log = point_study
+    res = work / "results"
+    assert "motion.domain point_disc: the parts that need motion.domain planar_arm" in log
+    assert (res / "summary.md").stat().st_size > 1000
+    assert not (res / "motion" / "adaptation_report.md").exists()
+    learners = cfg["learners"]
+    baselines = pd.read_csv(res / "tables" / "table3_baselines.csv")
+    assert list(baselines["method"]) == [*learners, "nca_global"]
+    assert (res / "tables" / "table3_baselines.md").exists()
+    scaling = pd.read_csv(res / "sweeps" / "library_size" / "table.csv")
+    assert sorted(set(scaling["method"])) == sorted(learners)
+    assert sorted(set(scaling["size"])) == [3, 4]
+    assert (res / "sweeps" / "library_size" / "scaling.png").exists()
+    online = pd.read_csv(res / "tables" / "online_summary.csv")
+    assert list(online[online["problems"] == "all"]["method"]) == [
+        *learners,
+        "prmstar",
+        "rrtconnect",
+    ]
+    assert not list((res / "motion" / "online").glob("lightning*"))
+
+
+def test_the_online_runs_adapt_or_fall_back_on_every_problem(point_study):
+    work, cfg, _ = point_study
+    data = load(work / "results" / "motion" / "seed0" / "data.npz")
+    for name in cfg["learners"]:
+        run = load(work / "results" / "motion" / "online" / f"{name}_online.npz")
+        np.testing.assert_array_equal(run["problem_id"], np.arange(4))
+        np.testing.assert_array_equal(run["fallback_ran"], ~run["adapt_success"])
+        assert np.all(run["selected"] < data["test_cost"].shape[1])
+        # a selected primitive that is already free adapts in round 0
+        free = ~data["test_colliding"][np.arange(4), run["selected"]]
+        assert np.all(run["adapt_success"][free]) and np.all(run["adapt_rounds"][free] == 0)
+
+
+def test_the_adaptation_sweep_at_the_study_value_reproduces_the_study_costs(point_study):
+    work, cfg, _ = point_study
+    sweep = cfg["motion_sweeps"]["adapt_budget"]
+    study = cfg["motion"]["adapt"]["max_rounds"]
+    assert sweep["param"] == "max_rounds" and study in sweep["values"]
+    cell = load(work / "results" / "sweeps" / "adapt_budget" / f"max_rounds~{study}" / "data.npz")
+    data = load(work / "results" / "motion" / "seed0" / "data.npz")
+    n = sweep["n_test"]
+    np.testing.assert_array_equal(cell["test_cost"], data["test_cost"][:n])
+    table = pd.read_csv(work / "results" / "sweeps" / "adapt_budget" / "table.csv")
+    assert sorted(set(table["value"])) == sorted(sweep["values"])
+
+
+def test_a_sweep_of_a_setting_the_domain_ignores_is_a_config_error():
+    motion = {**copy.deepcopy(TINY["motion"]), "domain": "point_disc"}
+    sweep = {"param": "sigma_deg", "values": [2, 5], "n_train": 2, "n_test": 2, "learners": []}
+    with pytest.raises(ConfigError, match="motion.domain point_disc does not read"):
+        check_motion_sweeps({"noise": sweep}, motion, {})
+    check_motion_sweeps({"noise": {**sweep, "param": "length_cap"}}, motion, {})

@@ -286,9 +286,10 @@ def test_motion_outputs_have_the_documented_layout(built):
 
 
 def test_motion_library_paths_are_collision_free_in_their_problems(built):
-    from primsel.motion.arm import path_is_free
+    from primsel.motion.collision import path_is_free
+    from primsel.motion.planar_arm import make_arm
     from primsel.motion.problems import unpack_paths
-    from primsel.motion.study import library_problems, make_arm
+    from primsel.motion.study import library_problems
 
     with np.load(built / "results" / "motion" / "seed0" / "library.npz") as z:
         lib = {k: z[k] for k in z.files}
@@ -362,8 +363,8 @@ def test_two_clean_runs_give_identical_outputs(built, tmp_path):
 
 def test_baseline_rows_recomputed_from_saved_arrays(built):
     """The full-scan row of the baselines table, recomputed from data.npz alone."""
+    from primsel.motion.planar_arm import make_arm
     from primsel.motion.problems import unpack_paths, unpack_problems
-    from primsel.motion.study import make_arm
     from primsel.selection.evaluation import adaptation_loss
     from primsel.selection.registry import make_selector
 
@@ -545,7 +546,10 @@ def test_online_pipeline_runs_with_its_fallback_and_the_summary_matches_the_runs
     for method in ("lmnn_local", "fullscan"):
         run = np.load(res / "motion" / "online" / f"{method}_online.npz")
         assert run["total_s"].shape == (n,)
+        # the CSV holds 6 significant digits (primsel.io.write_csv)
         assert summary.at[method, "speedup_vs_prmstar"] == pytest.approx(
-            prm.mean() / run["total_s"].mean()
+            prm.mean() / run["total_s"].mean(), rel=1e-5
         )
-        assert summary.at[method, "fallback_rate"] == pytest.approx(run["fallback_ran"].mean())
+        assert summary.at[method, "fallback_rate"] == pytest.approx(
+            run["fallback_ran"].mean(), rel=1e-5
+        )

@@ -61,7 +61,7 @@ def learner_code(*learners, extra=()):
 
 
 # The motion study's pipeline: problems, planning, adaptation (and what they import).
-MOTION_CODE = ["motion.study"]
+MOTION_CODE = ["motion.study", "motion.costs"]
 
 LEARNERS = list(config["learners"])
 SYN = config["synthetic"]
@@ -109,7 +109,29 @@ def synthetic_targets():
     return tables + figures
 
 
+# The arm-only parts need motion.domain planar_arm (primsel.motion.planar_arm.arm_of): the
+# adaptation report (the arm kernel's diagnostics) and the collision-count selectors
+# Lightning and the full scan, which the baselines table, the library-size scaling and
+# the online pipeline then leave out. Everything else runs on every domain.
+from primsel.motion.domain import ARM_DOMAINS, DEFAULT_DOMAIN  # noqa: E402
+
+COLLISION_COUNT = ("lightning", "fullscan")
+MOTION_HAS_ARM = MOTION.get("domain", DEFAULT_DOMAIN) in ARM_DOMAINS
+if not MOTION_HAS_ARM:
+    print(
+        f"motion.domain {MOTION['domain']}: the parts that need motion.domain planar_arm "
+        "are left out: the adaptation report (results/motion/adaptation_report.md) and "
+        "the collision-count selectors lightning and fullscan in the baselines table, "
+        "the library-size scaling and the online pipeline",
+        file=sys.stderr,
+    )
+
+
 def motion_targets():
+    arm_only = [
+        "results/motion/adaptation_report.md",
+        "results/figures/adaptation_histogram.png",
+    ]
     return [
         "results/tables/table3_motion.csv",
         "results/tables/table3_motion.md",
@@ -121,9 +143,7 @@ def motion_targets():
         "results/figures/speedup.png",
         "results/figures/figure2.png",
         "results/figures/figure2.pdf",
-        "results/motion/adaptation_report.md",
-        "results/figures/adaptation_histogram.png",
-    ]
+    ] + (arm_only if MOTION_HAS_ARM else [])
 
 
 def motion_cost_files(split, kind):
@@ -217,7 +237,7 @@ def motion_sweep_data_setup(wildcards):
         "n_train": sweep["n_train"],
         "n_test": sweep["n_test"],
         "seed": MOTION_SEEDS[0],
-        "arm": MOTION["arm"],
+        "domain": MOTION_ROBOT,
         "adapt": {
             k: v for k, v in MOTION["adapt"].items() if k not in ("shards", "n_trials")
         },

@@ -142,15 +142,43 @@ rule motion_data:
         "../scripts/motion_data.py"
 
 
-rule motion_adaptation_report:
+rule motion_adaptation_diagnostics:
     input:
         problems=f"results/motion/seed{MOTION_SEEDS[0]}/problems.npz",
         library=f"results/motion/seed{MOTION_SEEDS[0]}/library.npz",
-        code=pkg(*MOTION_CODE, "report.motion", "motion.adaptation.calibration"),
+        code=pkg(*MOTION_CODE, "motion.adaptation.calibration"),
     output:
-        report="results/motion/adaptation_report.md",
         data="results/motion/adaptation_diagnostics.json",
         timing="results/motion/adaptation_timing.json",
+    log:
+        "results/logs/motion/adaptation_diagnostics.log",
+    benchmark:
+        "results/benchmarks/motion/adaptation_diagnostics.tsv"
+    conda:
+        ENV_FILE
+    threads: 2
+    params:
+        seed=MOTION_SEEDS[0],
+        domain=MOTION_ROBOT,
+        adapt={
+            k: v for k, v in MOTION["adapt"].items() if k not in ("shards", "n_trials")
+        },
+        n_trials=MOTION["adapt"]["n_trials"],
+        report=MOTION["report"],
+        nominal_adapt_s=MOTION["speedup"]["nominal_adapt_s"],
+        n_full_pairs=MOTION["pools"]["library"] * MOTION["pools"]["test"]
+        + MOTION["pools"]["train"] * MOTION["edges_per_problem"],
+    script:
+        "../scripts/motion_adaptation_diagnostics.py"
+
+
+rule motion_adaptation_report:
+    input:
+        data="results/motion/adaptation_diagnostics.json",
+        timing="results/motion/adaptation_timing.json",
+        code=pkg("report.motion", "motion.adaptation.calibration"),
+    output:
+        report="results/motion/adaptation_report.md",
         png=report(
             "results/figures/adaptation_histogram.png",
             caption="../report/adaptation.rst",
@@ -163,17 +191,6 @@ rule motion_adaptation_report:
         "results/benchmarks/motion/adaptation_report.tsv"
     conda:
         ENV_FILE
-    threads: 2
-    params:
-        seed=MOTION_SEEDS[0],
-        arm=MOTION["arm"],
-        adapt={
-            k: v for k, v in MOTION["adapt"].items() if k not in ("shards", "n_trials")
-        },
-        n_trials=MOTION["adapt"]["n_trials"],
-        report=MOTION["report"],
-        nominal_adapt_s=MOTION["speedup"]["nominal_adapt_s"],
-        n_full_pairs=MOTION["pools"]["library"] * MOTION["pools"]["test"]
-        + MOTION["pools"]["train"] * MOTION["edges_per_problem"],
+    threads: 1
     script:
         "../scripts/motion_report.py"

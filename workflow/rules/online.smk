@@ -9,10 +9,11 @@ ONLINE = MOTION["online"]
 ONLINE_SEED = MOTION_SEEDS[0]
 ONLINE_DATA = f"results/motion/seed{ONLINE_SEED}/data.npz"
 ONLINE_RUN = "results/motion/online/{method}_online.npz"
-# method -> kind, in table order: learners, collision-count baselines, planners
+# method -> kind, in table order: learners, collision-count baselines (planar_arm only:
+# they count the arm's collisions), planners
 ONLINE_KIND = {
     **{m: "learner" for m in LEARNERS},
-    **{m: "baseline" for m in ONLINE["baselines"]},
+    **{m: "baseline" for m in ONLINE["baselines"] if MOTION_HAS_ARM},
     "prmstar": "planner",
     "rrtconnect": "planner",
 }
@@ -26,15 +27,19 @@ ONLINE_MODEL = {
     )
     for m, kind in ONLINE_KIND.items()
 }
-# the package code a job runs: the run loop (it imports the collision-count selectors), the
-# selector registry, and a learner its own module
+# the package code a job runs: the run loop, the selector registry, and a learner or a
+# collision-count baseline its own module (the registry imports a baseline's by name)
+ONLINE_LOOP = (*MOTION_CODE, "extensions.online.study", "selection.registry")
+ONLINE_BASELINE_MODULE = {
+    m: (selector_entry(m).module.removeprefix("primsel."),)
+    for m, kind in ONLINE_KIND.items()
+    if kind == "baseline"
+}
 ONLINE_CODE = {
     m: (
-        learner_code(
-            m, extra=(*MOTION_CODE, "extensions.online.study", "selection.registry")
-        )
+        learner_code(m, extra=ONLINE_LOOP)
         if kind == "learner"
-        else pkg(*MOTION_CODE, "extensions.online.study", "selection.registry")
+        else pkg(*ONLINE_LOOP, *ONLINE_BASELINE_MODULE.get(m, ()))
     )
     for m, kind in ONLINE_KIND.items()
 }
@@ -67,7 +72,7 @@ rule motion_online_run:
         plan_time_s=lambda wc: ONLINE[
             "rrtconnect_cap_s" if wc.method == "rrtconnect" else "plan_time_s"
         ],
-        arm=MOTION["arm"],
+        domain=MOTION_ROBOT,
         # the adaptation matters to the selectors only; planners check at its resolution
         adapt=lambda wc: None if ONLINE_KIND[wc.method] == "planner" else ONLINE_ADAPT,
         resolution=MOTION["adapt"]["resolution"],

@@ -135,8 +135,9 @@ rule scaling_table:
     params:
         sizes=SCALING_SIZES,
         learners=LEARNERS,
-        fullscan=MOTION["baselines"]["fullscan"],
-        arm=MOTION["arm"],
+        # the full scan counts the arm's collisions: left out without it
+        fullscan=MOTION["baselines"]["fullscan"] if MOTION_HAS_ARM else None,
+        domain=MOTION_ROBOT,
         repeats=MOTION["timing_repeats"],
     script:
         "../scripts/scaling_table.py"

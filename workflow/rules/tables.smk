@@ -154,9 +154,14 @@ rule motion_baselines:
     threads: 1
     params:
         learners=LEARNERS,
-        baselines=MOTION["baselines"],
+        # Lightning and the full scan count the arm's collisions (MOTION_HAS_ARM)
+        baselines={
+            k: v
+            for k, v in MOTION["baselines"].items()
+            if MOTION_HAS_ARM or k not in COLLISION_COUNT
+        },
         repeats=MOTION["timing_repeats"],
-        arm=MOTION["arm"],
+        domain=MOTION_ROBOT,
     script:
         "../scripts/motion_baselines.py"
 

@@ -6,7 +6,7 @@ from primsel.io import read_json, write_csv, write_text
 from primsel.report.tables import (
     compare_with_paper,
     comparison_markdown,
-    paper_layout_markdown,
+    metric_tables_markdown,
     summarise,
 )
 from primsel.runtime import limit_threads, setup_logging
@@ -19,17 +19,9 @@ summary = summarise(records)
 datasets = list(snakemake.params.datasets)
 title = snakemake.params.title
 write_csv(snakemake.output.csv, summary)
-METRIC_TITLES = {
-    "test_loss": "average test loss",
-    "train_loss": "average train loss",
-    "test_accuracy": "test accuracy",
-}
 write_text(
     snakemake.output.md,
-    "\n".join(
-        paper_layout_markdown(summary, m, datasets, f"{title}: {METRIC_TITLES.get(m, m)}")
-        for m in snakemake.params.metrics
-    ),
+    metric_tables_markdown(summary, snakemake.params.metrics, datasets, title),
 )
 paper = pd.read_csv(snakemake.input.paper)
 cmp = compare_with_paper(

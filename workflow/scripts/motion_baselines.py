@@ -9,7 +9,7 @@ import pandas as pd
 
 from primsel.extensions.baselines import baseline_rows
 from primsel.io import load_npz, read_json, write_csv, write_json
-from primsel.motion.study import make_arm
+from primsel.motion.domain import make_domain
 from primsel.runtime import limit_threads, setup_logging
 from primsel.selection import load_learner
 from primsel.selection.nearfar import NearFarSplit
@@ -25,7 +25,7 @@ rows, seconds = baseline_rows(
     NearFarSplit.load(snakemake.input.split),
     learners,
     p.baselines,
-    make_arm(p.arm),
+    make_domain(p.domain),
     p.repeats,
 )
 table = pd.DataFrame(rows)

@@ -7,8 +7,9 @@ training edges, and the test columns beyond the main library) through ``params``
 import numpy as np
 
 from primsel.io import load_npz, save_npz, write_json
+from primsel.motion.costs import cost_pairs, cost_shard
 from primsel.motion.domain import make_domain
-from primsel.motion.study import cost_pairs, cost_shard, pool_problems, shard_ranges
+from primsel.motion.study import pool_problems, shard_ranges
 from primsel.runtime import limit_threads, setup_logging
 
 log = setup_logging(snakemake.log[0])

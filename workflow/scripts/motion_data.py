@@ -5,7 +5,8 @@ cell of the library-size sweep); without it, the study's library as given.
 """
 
 from primsel.io import load_npz, read_json, save_npz, write_json
-from primsel.motion.study import assemble_data, cost_timing_summary, library_prefix
+from primsel.motion.costs import assemble_data, cost_timing_summary
+from primsel.motion.study import library_prefix
 from primsel.runtime import limit_threads, setup_logging
 
 log = setup_logging(snakemake.log[0])

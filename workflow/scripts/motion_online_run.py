@@ -8,7 +8,7 @@ per-problem arrays; the times are wall clock, so the file is not byte-reproducib
 
 from primsel.extensions.online.study import run_method
 from primsel.io import load_npz, save_npz
-from primsel.motion.study import make_adapt_params, make_arm
+from primsel.motion.domain import make_domain
 from primsel.runtime import limit_threads, setup_logging
 from primsel.selection import load_learner
 from primsel.selection.registry import make_selector
@@ -17,6 +17,7 @@ log = setup_logging(snakemake.log[0])
 limit_threads(snakemake.threads)
 
 p = snakemake.params
+domain = make_domain(p.domain)
 method = snakemake.wildcards.method
 selector = None  # a planner from scratch
 if p.kind == "learner":
@@ -28,10 +29,10 @@ out = run_method(
     method,
     selector,
     n_problems=p.n_problems,
-    arm=make_arm(p.arm),
+    domain=domain,
     seed=p.seed,
     plan_time_s=p.plan_time_s,
-    adapt_params=None if selector is None else make_adapt_params(p.adapt),
+    adapt_params=None if selector is None else domain.adapt_params(p.adapt),
     resolution=p.resolution,
     log_every=p.log_every,
 )

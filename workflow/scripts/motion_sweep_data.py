@@ -2,7 +2,7 @@
 
 from primsel.extensions.adaptation_sweep import motion_cell_data, motion_cell_setup
 from primsel.io import load_npz, save_npz, write_json
-from primsel.motion.study import make_arm
+from primsel.motion.domain import make_domain
 from primsel.runtime import limit_threads, setup_logging
 
 log = setup_logging(snakemake.log[0])
@@ -29,7 +29,7 @@ data, summary, timing = motion_cell_data(
     n_train=s["n_train"],
     n_test=s["n_test"],
     seed=s["seed"],
-    arm=make_arm(s["arm"]),
+    domain=make_domain(s["domain"]),
 )
 save_npz(snakemake.output.data, **data)
 write_json(snakemake.output.summary, summary)

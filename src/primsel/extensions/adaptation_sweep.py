@@ -4,11 +4,15 @@ Each value of the swept parameter recomputes the adaptation costs, so a cell run
 first ``n_train`` training and ``n_test`` test problems of the study (the costs are the
 expensive part) against the study's library; :func:`primsel.sweeps.evaluate_cell` then fits
 and evaluates the sweep's learners. Pairs are drawn and seeded exactly as in the study
-(:func:`primsel.motion.study.cost_pairs`, random numbers keyed by problem, primitive and
+(:func:`primsel.motion.costs.cost_pairs`, random numbers keyed by problem, primitive and
 trial), so the cell at the study's own value reproduces the study's costs on those problems.
 
 Sweepable: the adaptation settings ``max_rounds`` (the budget), ``sigma_deg``, ``taper``,
 ``merge_gap``, ``length_cap``; ``n_trials`` (trials per pair); ``edges_per_problem`` (|D|).
+The costs go through the motion domain (:mod:`primsel.motion.domain`); an adaptation setting
+counts only where the domain reads it (:data:`primsel.motion.domain.ADAPT_KEYS`: the
+point robot reads ``max_rounds`` and ``length_cap`` of these), which the config check
+enforces.
 """
 
 from __future__ import annotations
@@ -18,22 +22,15 @@ import logging
 import numpy as np
 
 from primsel.config_checks import MOTION_INTEGER_PARAMS
-from primsel.motion.arm import Arm
-from primsel.motion.problems import unpack_paths
-from primsel.motion.study import (
-    assemble_data,
-    cost_pairs,
-    cost_shard,
-    make_adapt_params,
-    pool_problems,
-)
+from primsel.motion.costs import assemble_data, cost_pairs, cost_shard
+from primsel.motion.domain import MotionDomain, as_domain
+from primsel.motion.study import pool_problems
 
 log = logging.getLogger(__name__)
 
 ADAPT_PARAMS = ("max_rounds", "sigma_deg", "taper", "merge_gap", "length_cap")
 MOTION_SWEEPABLE = (*ADAPT_PARAMS, "n_trials", "edges_per_problem")
 INTEGER_PARAMS = MOTION_INTEGER_PARAMS
-_PROBLEM_KEYS = ("centres", "radii", "counts", "n_rejected", "X")
 
 
 def motion_cell_setup(
@@ -90,16 +87,16 @@ def first_problems(problems_arrays: dict, n_train: int, n_test: int) -> dict:
     Parameters
     ----------
     problems_arrays : dict of arrays
-        The study's ``problems.npz`` (``grid`` and, per split, the packed ``centres``,
-        ``radii``, ``counts``, ``n_rejected`` and features ``X``).
+        The study's ``problems.npz`` (``grid`` and, per split, the packed problems
+        ``{split}_<key>`` and features ``{split}_X``, first axis the problem).
     n_train, n_test : int
         Number of leading problems kept per split.
 
     Returns
     -------
     dict of arrays
-        ``grid`` and the ``train_*`` / ``test_*`` arrays above, cut (the library pool's
-        arrays are dropped).
+        ``grid`` and every ``train_*`` / ``test_*`` array, cut (the library pool's arrays
+        are dropped).
 
     Raises
     ------
@@ -111,8 +108,9 @@ def first_problems(problems_arrays: dict, n_train: int, n_test: int) -> dict:
         have = problems_arrays[f"{split}_X"].shape[0]
         if not 1 <= n <= have:
             raise ValueError(f"n_{split} must lie in [1, {have}], got {n}")
-        for key in _PROBLEM_KEYS:
-            out[f"{split}_{key}"] = problems_arrays[f"{split}_{key}"][:n]
+        for key, arr in problems_arrays.items():
+            if key.startswith(f"{split}_"):
+                out[key] = arr[:n]
     return out
 
 
@@ -126,7 +124,7 @@ def motion_cell_data(
     n_train: int,
     n_test: int,
     seed: int,
-    arm: Arm,
+    domain: MotionDomain | None = None,
 ) -> tuple[dict, dict, dict]:
     """The cell's ``data.npz`` arrays, their cost summary, and the cost timings (wall times).
 
@@ -147,25 +145,26 @@ def motion_cell_data(
         Leading problems of each split used (see :func:`first_problems`).
     seed : int
         The study's seed (pairs and trials are keyed by it as in the study).
-    arm : Arm
-        The robot.
+    domain : MotionDomain or Arm, optional
+        The robot (None: the default arm).
 
     Returns
     -------
     data : dict of arrays
-        :func:`primsel.motion.study.assemble_data`'s arrays (failure rates in [0, 1] as
+        :func:`primsel.motion.costs.assemble_data`'s arrays (failure rates in [0, 1] as
         costs, NaN off the training pairs; the test costs are complete).
     summary : dict
         Per-split cost summary.
     timing : dict
         Per-split timing records of the cost computation (wall times, not reproducible).
     """
+    domain = as_domain(domain)
     arrays = first_problems(problems_arrays, n_train, n_test)
-    paths = unpack_paths(library["path_points"], library["path_offsets"])
-    params = make_adapt_params(adapt)
+    paths = domain.unpack_paths(library["path_points"], library["path_offsets"])
+    params = domain.adapt_params(adapt)
     shards, timing = {}, {}
     for split in ("train", "test"):
-        problems = pool_problems(arrays, split)
+        problems = pool_problems(arrays, split, domain)
         prob, prim = cost_pairs(split, seed, len(problems), len(paths), edges_per_problem)
         shards[split], timing[split] = cost_shard(
             paths,
@@ -176,7 +175,7 @@ def motion_cell_data(
             seed=seed,
             n_trials=n_trials,
             params=params,
-            arm=arm,
+            domain=domain,
         )
         log.info(
             "%s: %d pairs x %d trials evaluated in %.1f s (mean rate %.3f)",

@@ -11,7 +11,6 @@ import numpy as np
 
 from primsel.extensions.collision_count import select_for_test_problems
 from primsel.extensions.scaling import selection_time_per_query
-from primsel.motion.arm import Arm
 from primsel.selection.evaluation import adaptation_loss, selection_row
 from primsel.selection.registry import label, make_selector
 
@@ -23,7 +22,7 @@ def baseline_rows(
     split,
     learners: dict,
     baseline_params: dict[str, dict],
-    arm: Arm,
+    arm,
     repeats: int = 3,
 ) -> tuple[list[dict], dict[str, float]]:
     """Rows of the baselines table and the median selection time of every method.
@@ -37,9 +36,11 @@ def baseline_rows(
     learners : dict
         Learner name -> (its ``eval.json`` dict, its fitted selector), in table order.
     baseline_params : dict
-        Constructor parameters of ``nca_global``, ``lightning`` and ``fullscan``.
-    arm : Arm
-        The robot, for the collision-count selectors.
+        Constructor parameters of ``nca_global`` and of the collision-count selectors
+        ``lightning`` and ``fullscan``; a collision-count selector without an entry is
+        left out (they need the planar_arm domain).
+    arm : Arm or MotionDomain
+        The robot, for the collision-count selectors (an Arm or the planar_arm domain).
     repeats : int
         Repeats of the selection-time measurement.
 
@@ -65,7 +66,7 @@ def baseline_rows(
         | {"train_loss": train, **selection_row(cost, nca.select(X))}
     )
     seconds["nca_global"] = selection_time_per_query(nca, X, repeats)["single_median_s"]
-    for name in ("lightning", "fullscan"):
+    for name in [n for n in ("lightning", "fullscan") if n in baseline_params]:
         selector = make_selector(name, **baseline_params[name])
         idx, _, secs = select_for_test_problems(selector, data, arm)
         rows.append(

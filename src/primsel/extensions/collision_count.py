@@ -5,6 +5,10 @@ the motion geometry (stored paths, obstacles), not problem features, so they are
 :class:`~primsel.selection.base.PrimitiveSelector` objects: they answer
 :meth:`CollisionCountSelector.select_problems` with the library's paths and the new
 problems.  Results built from them are marked as not from the paper.
+
+They count collisions of the paper's compiled arm: they take an
+:class:`~primsel.motion.arm.Arm` or the planar-arm domain and refuse every other motion
+domain (:func:`primsel.motion.planar_arm.arm_of`).
 """
 
 from __future__ import annotations
@@ -17,7 +21,9 @@ from collections.abc import Callable, Sequence
 import numba
 import numpy as np
 
-from primsel.motion.arm import Arm, check_path_array, config_collides, densify, obstacle_tables
+from primsel.motion.arm import Arm
+from primsel.motion.collision import check_path_array, config_collides, densify, obstacle_tables
+from primsel.motion.planar_arm import PlanarArmDomain, arm_of
 from primsel.motion.problems import Problem, unpack_paths, unpack_problems
 from primsel.seeding import rng
 from primsel.selection.base import check_positive_int
@@ -42,7 +48,7 @@ def count_invalid_states(Q, offsets, candidates, lengths, cx, cy, r2, link_obs, 
     lengths : (4,) float64 ndarray
         Link lengths of the arm.
     cx, cy, r2, link_obs, link_cnt : ndarray
-        Obstacle tables of the problem, from :func:`primsel.motion.arm.obstacle_tables`.
+        Obstacle tables of the problem, from :func:`primsel.motion.collision.obstacle_tables`.
     out : (c,) int ndarray
         Receives the counts.
     """
@@ -64,7 +70,7 @@ class CollisionCountSelector:
     whose start and goal are nearest to the query's, collision-checks each in the new
     problem and repairs the one with the fewest invalid states.  Here every path is
     densified at the study's joint resolution ``resolution`` (e, the discretisation of
-    :func:`primsel.motion.arm.densify`, the same states the adaptation checks) and its
+    :func:`primsel.motion.collision.densify`, the same states the adaptation checks) and its
     invalid states are the colliding configurations of that discretisation.
 
     Reading for this study: start and goal are the same for every problem, so the start/goal
@@ -164,7 +170,7 @@ class CollisionCountSelector:
         self,
         paths: Sequence[np.ndarray],
         problems: Sequence[Problem],
-        arm: Arm,
+        arm: Arm | PlanarArmDomain,
         query_ids: Sequence[int] | None = None,
     ) -> Callable[[int], tuple[int, int]]:
         """Do the untimed set-up of a selection and return its per-query step.
@@ -178,8 +184,9 @@ class CollisionCountSelector:
             The library's waypoint paths (index = library index).
         problems : sequence of Problem
             The new problems.
-        arm : Arm
-            The arm (link lengths; start and goal are those of the paths).
+        arm : Arm or PlanarArmDomain
+            The arm (link lengths; start and goal are those of the paths), or the
+            planar-arm domain of it; another motion domain raises ``ValueError``.
         query_ids : sequence of int, optional
             Stable ids keying Lightning's candidate draw, one per problem (default 0..n-1).
 
@@ -190,8 +197,7 @@ class CollisionCountSelector:
             the invalid-state counts of its candidates and the argmin (the timed part of
             :meth:`select_problems`).
         """
-        if not isinstance(arm, Arm):
-            raise TypeError(f"arm must be a primsel.motion.arm.Arm, got {type(arm).__name__}")
+        arm = arm_of(arm, f"selector {self.name}")
         problems = list(problems)
         for i, p in enumerate(problems):
             if not isinstance(p, Problem):
@@ -231,7 +237,7 @@ class CollisionCountSelector:
         self,
         paths: Sequence[np.ndarray],
         problems: Sequence[Problem],
-        arm: Arm,
+        arm: Arm | PlanarArmDomain,
         query_ids: Sequence[int] | None = None,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Select a library path for each problem.
@@ -242,8 +248,9 @@ class CollisionCountSelector:
             The library's waypoint paths (rad; index = library index; none may be None).
         problems : sequence of Problem
             The new problems.
-        arm : Arm
-            The arm (link lengths; start and goal are those of the paths).
+        arm : Arm or PlanarArmDomain
+            The arm (link lengths; start and goal are those of the paths), or the
+            planar-arm domain of it.
         query_ids : sequence of int, optional
             Stable ids keying Lightning's candidate draw, one per problem (default 0..n-1).
 
@@ -259,9 +266,10 @@ class CollisionCountSelector:
         Raises
         ------
         TypeError
-            If ``arm`` is not an Arm or a problem is not a Problem.
+            If ``arm`` is neither an Arm nor a domain, or a problem is not a Problem.
         ValueError
-            On an empty or invalid path, or a wrong number of ``query_ids``.
+            On an empty or invalid path, a wrong number of ``query_ids``, or a motion
+            domain other than the planar arm.
         """
         problems = list(problems)
         query = self.prepare(paths, problems, arm, query_ids)
@@ -309,7 +317,9 @@ class FullScanSelector(CollisionCountSelector):
 # --------------------------------------------------------------------------- study data
 
 
-def select_for_test_problems(selector: CollisionCountSelector, data: dict, arm: Arm):
+def select_for_test_problems(
+    selector: CollisionCountSelector, data: dict, arm: Arm | PlanarArmDomain
+):
     """Run a collision-count selector on every test problem of a motion ``data.npz``.
 
     Parameters
@@ -320,7 +330,7 @@ def select_for_test_problems(selector: CollisionCountSelector, data: dict, arm: 
         A motion ``data.npz``: the library's packed paths (``primitive_path_points``,
         ``primitive_path_offsets``) and the test problems (``test_centres``, ``test_radii``,
         ``test_counts``).
-    arm : Arm
+    arm : Arm or PlanarArmDomain
         The robot the paths are checked for.
 
     Returns

@@ -177,10 +177,10 @@ def size_rows(
         The cell's motion ``data.npz``.
     learners : dict
         Learner name -> (its ``eval.json`` dict, its fitted selector), in table order.
-    fullscan : CollisionCountSelector
-        The full collision scan.
-    arm : Arm
-        The robot, for the full scan.
+    fullscan : CollisionCountSelector or None
+        The full collision scan; None leaves it out (it needs the planar_arm domain).
+    arm : Arm or MotionDomain
+        The robot, for the full scan (an Arm or the planar_arm domain).
     repeats : int
         Repeats of the selection-time measurement.
 
@@ -201,6 +201,8 @@ def size_rows(
         losses.append({"size": size, "method": name, **{k: ev[k] for k in keys}, "best_cost": best})
         t = selection_time_per_query(selector, data["test_X"], repeats=repeats)
         times.append({"size": size, "method": name, "kind": selector.kind, "n_features": d, **t})
+    if fullscan is None:
+        return losses, times
     idx, _, secs = select_for_test_problems(fullscan, data, arm)
     losses.append(
         {"size": size, "method": "fullscan", "train_loss": float("nan")}

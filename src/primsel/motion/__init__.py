@@ -5,12 +5,20 @@ Modules
 domain                the seam: the MotionDomain protocol the study uses, make_domain
 planar_arm            the paper's domain: the arm below as a MotionDomain (motion.domain)
 point_robot           a second domain: a point robot among the same discs (not in the paper)
-study                 the pipeline steps the workflow scripts call (domain-agnostic)
-arm                   4-link planar arm, kinematics, exact segment-circle collisions (numba)
+study                 the pipeline steps the workflow scripts call (domain-agnostic):
+                      problem pools, planning shards, the library
+costs                 the cost steps: failure-rate shards of (problem, primitive) pairs and
+                      the study's data file (domain-agnostic)
+arm                   the 4-link planar arm (Arm: link lengths, start, goal, planning space)
+geometry              the arm's constants, polynomial sin/cos, kinematics, numpy
+                      segment-circle tests
+collision             the arm's compiled (numba) collision checks: configurations, motions,
+                      densified paths
 problems              disc problems, keyed sampler, grid features, .npz packing
 planning              OMPL PRM* library planning with an exact motion validator
 adaptation            package: the compiled adaptation kernel (failure_rates, adapt_once),
                       its numpy reference (test oracle) and diagnostics (budget calibration)
+point_adaptation      the point robot's geometry and perturbation trials
 rng                   counter-based random numbers identical in numba and numpy
 
 Submodules are imported lazily by the caller (``from primsel.motion.adaptation import ...``)

@@ -1,11 +1,12 @@
 """The seam between the motion study and its robot: the domain interface and its registry.
 
 The study pipeline (problems -> plan -> library -> costs -> ``data.npz``, in
-:mod:`primsel.motion.study` and :mod:`primsel.motion.planning`) talks to a
-:class:`MotionDomain` only: it samples keyed problems, computes their feature vectors,
-plans with OMPL through the domain's state space and checkers, verifies paths, adapts
-primitives (failure rates of (problem, primitive) pairs; one trial), packs problems and
-paths for ``.npz`` files and supplies what Figure 2 draws.
+:mod:`primsel.motion.study` and :mod:`primsel.motion.planning`) and the online pipeline
+(:mod:`primsel.extensions.online`) talk to a :class:`MotionDomain` only: it samples keyed
+problems, computes their feature vectors, plans with OMPL through the domain's state space
+and checkers, verifies paths, adapts primitives (failure rates of (problem, primitive)
+pairs; one trial), packs problems and paths for ``.npz`` files and supplies what Figure 2
+draws.
 
 Domains (``motion.domain`` in the config; :func:`make_domain`):
 
@@ -19,6 +20,12 @@ Domains (``motion.domain`` in the config; :func:`make_domain`):
 Every domain also reads ``motion.problems`` (obstacle distribution and feature grid) when
 it has to sample problems or compute features. The implementations do not import this
 module: they satisfy the protocol structurally, so the registry can import them.
+
+Beyond the protocol, the planar-arm domain carries the paper's compiled arm (its ``arm``,
+returned by :func:`primsel.motion.planar_arm.arm_of`). The arm-only extensions need it: the
+collision-count selectors (Lightning, the full scan) and the adaptation diagnostics.
+:data:`ARM_DOMAINS` names the domains that have it, so the workflow can leave those
+extensions out for the others without building a domain.
 """
 
 from __future__ import annotations
@@ -35,6 +42,24 @@ DEFAULT_DOMAIN = "planar_arm"
 
 #: Registered domains: name -> the config section (under ``motion``) of its parameters.
 DOMAIN_SECTIONS = {"planar_arm": "arm", "point_disc": "point_disc"}
+
+#: Domains whose robot is the paper's compiled arm (the arm-only extensions need one).
+ARM_DOMAINS = ("planar_arm",)
+
+#: The ``motion.adapt`` keys each domain's :meth:`MotionDomain.adapt_params` reads; a
+#: motion sweep may vary only these (besides ``n_trials`` and ``edges_per_problem``).
+ADAPT_KEYS = {
+    "planar_arm": (
+        "resolution",
+        "sigma_deg",
+        "taper",
+        "merge_gap",
+        "max_rounds",
+        "length_cap",
+        "time_limit_s",
+    ),
+    "point_disc": ("resolution", "max_rounds", "length_cap"),
+}
 
 
 @runtime_checkable
@@ -55,36 +80,147 @@ class MotionDomain(PlanningSpace, Protocol):
         """Problem ``problem_id`` of stream ``stream`` (a pool name) under ``seed``.
 
         Determined by (seed, stream, problem_id) alone, whichever job draws it.
+
+        Parameters
+        ----------
+        seed : int
+            The study's seed.
+        stream : str
+            The pool (``"library"``, ``"train"``, ``"test"``) or another stream name.
+        problem_id : int
+            The problem's id in the stream.
+
+        Returns
+        -------
+        object
+            The problem.
         """
 
     def sample_many(self, seed: int, stream: str, problem_ids: Sequence[int]) -> list:
-        """``[sample(seed, stream, i) for i in problem_ids]``."""
+        """``[sample(seed, stream, i) for i in problem_ids]``.
+
+        Parameters
+        ----------
+        seed : int
+            The study's seed.
+        stream : str
+            The stream name.
+        problem_ids : sequence of int
+            The ids to draw.
+
+        Returns
+        -------
+        list
+            The problems, in the order of ``problem_ids``.
+        """
 
     def feature_grid(self) -> np.ndarray:
         """The points (d, 2) behind the feature vector (stored as ``grid``)."""
 
     def features(self, problems: Sequence) -> np.ndarray:
-        """Feature vectors (n_problems, d) of ``problems``."""
+        """Feature vectors of ``problems``.
+
+        Parameters
+        ----------
+        problems : sequence
+            Problems of this domain.
+
+        Returns
+        -------
+        numpy.ndarray
+            (n_problems, d) float64.
+        """
+
+    def empty_problem(self) -> Any:
+        """A problem without obstacles (what a warm-up plans or adapts in, untimed)."""
 
     def pack_problems(self, problems: Sequence) -> dict[str, np.ndarray]:
-        """Problems as arrays whose first axis is the problem; ``n_rejected`` (n,), the
-        sampler's redraw counts, is bookkeeping that ``data.npz`` leaves out."""
+        """Problems as arrays whose first axis is the problem.
+
+        Parameters
+        ----------
+        problems : sequence
+            Problems of this domain.
+
+        Returns
+        -------
+        dict of numpy.ndarray
+            Name -> (n_problems, ...) array; ``n_rejected`` (n,), the sampler's redraw
+            counts, is bookkeeping that ``data.npz`` leaves out.
+        """
 
     def unpack_problems(self, packed: Mapping[str, np.ndarray]) -> list:
-        """Inverse of :meth:`pack_problems` (``packed`` holds at least its keys)."""
+        """Inverse of :meth:`pack_problems`.
+
+        Parameters
+        ----------
+        packed : mapping
+            At least the arrays of :meth:`pack_problems` (other keys are ignored;
+            ``n_rejected`` may be missing).
+
+        Returns
+        -------
+        list
+            The problems.
+        """
 
     def problem_summary(self, problems: Sequence) -> dict:
-        """JSON-ready counts describing a pool of problems (for its summary file)."""
+        """JSON-ready counts describing a pool of problems (for its summary file).
+
+        Parameters
+        ----------
+        problems : sequence
+            Problems of this domain.
+
+        Returns
+        -------
+        dict
+            Name -> int.
+        """
 
     def pack_paths(self, paths: Sequence[np.ndarray | None]) -> dict[str, np.ndarray]:
-        """Ragged paths as ``path_points`` (sum m_i, state_dim) + ``path_offsets`` (n+1,);
-        ``None`` (unsolved) is an empty path."""
+        """Ragged paths as two arrays.
+
+        Parameters
+        ----------
+        paths : sequence of numpy.ndarray or None
+            Waypoint paths (m_i, state_dim); None (unsolved) is stored as an empty path.
+
+        Returns
+        -------
+        dict of numpy.ndarray
+            ``path_points`` (sum m_i, state_dim) and ``path_offsets`` (n+1,).
+        """
 
     def unpack_paths(self, path_points: np.ndarray, path_offsets: np.ndarray) -> list:
-        """Inverse of :meth:`pack_paths` (empty paths come back as ``None``)."""
+        """Inverse of :meth:`pack_paths`.
 
-    def adapt_params(self, adapt_cfg: Mapping) -> Any:
-        """The adaptation parameters from the ``motion.adapt`` config section."""
+        Parameters
+        ----------
+        path_points, path_offsets : numpy.ndarray
+            The packed paths.
+
+        Returns
+        -------
+        list of numpy.ndarray or None
+            The paths; empty ones come back as None.
+        """
+
+    def adapt_params(self, adapt_cfg: Mapping | None = None) -> Any:
+        """The adaptation parameters of a ``motion.adapt`` config section.
+
+        Parameters
+        ----------
+        adapt_cfg : mapping, optional
+            The section (the domain reads its keys of :data:`ADAPT_KEYS`); None: the
+            domain's defaults.
+
+        Returns
+        -------
+        object
+            What :meth:`failure_rates` and :meth:`adapt_once` take as ``params``; its
+            ``resolution`` is e, the resolution of the checks.
+        """
 
     def failure_rates(
         self,
@@ -98,15 +234,38 @@ class MotionDomain(PlanningSpace, Protocol):
         stream: str,
         params: Any,
     ) -> tuple[np.ndarray, dict]:
-        """Adaptation failure rate of each pair (``paths[pair_primitive_ids[p]]`` adapted to
-        ``problems[pair_problem_ids[p]]``) over ``n_trials`` trials.
+        """Adaptation failure rate of each pair over ``n_trials`` trials.
 
-        Trial random numbers are keyed by (seed, stream, problem id, primitive id, trial).
-        Returns ``(rates (n_pairs,), stats)``; ``stats`` holds per-pair arrays
-        ``colliding`` (the path collides at the first check), ``endpoint_collisions``,
-        ``cap_hits``, ``mean_rounds``, ``mean_checks`` and totals ``n_pairs``,
-        ``n_colliding``, ``trials``, ``checks``, ``seconds``, ``trial_seconds``,
-        ``n_threads``.
+        Pair p adapts ``paths[pair_primitive_ids[p]]`` to
+        ``problems[pair_problem_ids[p]]``; trial random numbers are keyed by (seed,
+        stream, problem id, primitive id, trial), so shards and cores never change a rate.
+
+        Parameters
+        ----------
+        paths : sequence of numpy.ndarray or None
+            The library's paths (primitive ids index them; a path in a pair is not None).
+        problems : sequence
+            The problems (problem ids index them).
+        pair_problem_ids, pair_primitive_ids : numpy.ndarray
+            (n_pairs,) int ids of the pairs.
+        n_trials : int
+            Trials per pair, >= 1.
+        seed : int
+            Seed of the random numbers.
+        stream : str
+            Name of the random stream.
+        params : object
+            :meth:`adapt_params` of the ``motion.adapt`` section.
+
+        Returns
+        -------
+        rates : numpy.ndarray
+            (n_pairs,) failure rates in [0, 1].
+        stats : dict
+            Per-pair arrays ``colliding`` (the path collides at the first check),
+            ``endpoint_collisions``, ``cap_hits``, ``mean_rounds``, ``mean_checks`` and
+            totals ``n_pairs``, ``n_colliding``, ``trials``, ``checks``, ``seconds``,
+            ``trial_seconds``, ``n_threads``.
         """
 
     def adapt_once(
@@ -121,15 +280,56 @@ class MotionDomain(PlanningSpace, Protocol):
         trial: int,
         params: Any,
     ) -> tuple[bool, np.ndarray, int, int]:
-        """One adaptation trial: ``(success, adapted dense path, n_rounds, n_checks)``, the
-        trial ``trial`` of the pair in :meth:`failure_rates` with the same seed and stream."""
+        """One adaptation trial: trial ``trial`` of the pair in :meth:`failure_rates` with
+        the same seed and stream.
+
+        Parameters
+        ----------
+        path : numpy.ndarray
+            Waypoint path (m, state_dim).
+        problem : object
+            The problem to adapt it to.
+        seed : int
+            Seed of the random numbers.
+        stream : str
+            Name of the random stream.
+        problem_id, primitive_id, trial : int
+            The ids that key the trial's random numbers.
+        params : object
+            :meth:`adapt_params` of the ``motion.adapt`` section.
+
+        Returns
+        -------
+        success : bool
+            Whether the adapted path is collision-free.
+        adapted_path : numpy.ndarray
+            The final dense path (m', state_dim).
+        n_rounds : int
+            Rounds performed.
+        n_checks : int
+            Collision checks performed.
+        """
 
     def figure_data(self, problem: Any, path: np.ndarray) -> dict:
-        """What Figure 2 draws for a library problem and its path: the keyword arguments of
-        :func:`primsel.report.motion.plot_problem_figure` (the robot as ``arm``, with
-        ``start_q``, ``goal_q`` and ``joint_positions(q) -> (n, k, 2)`` body points).
+        """What Figure 2 draws for a library problem and its path.
 
-        Drawing stays in :mod:`primsel.report`, so editing a plot reruns no study job."""
+        Drawing stays in :mod:`primsel.report`, so editing a plot reruns no study job.
+
+        Parameters
+        ----------
+        problem : object
+            A library problem.
+        path : numpy.ndarray
+            Its path (m, state_dim).
+
+        Returns
+        -------
+        dict
+            The keyword arguments of :func:`primsel.report.motion.plot_problem_figure`:
+            the robot as ``arm`` (with ``start_q``, ``goal_q`` and ``joint_positions(q) ->
+            (n, k, 2)`` body points), ``centres``, ``radii``, ``path``, ``grid``,
+            ``feats``, ``box``.
+        """
 
 
 def domain_config(motion_cfg: Mapping, problems: bool = True) -> dict:
@@ -171,6 +371,7 @@ def make_domain(cfg: Mapping | None = None) -> MotionDomain:
     Returns
     -------
     MotionDomain
+        The domain.
     """
     cfg = {} if cfg is None else cfg
     name = cfg.get("domain", DEFAULT_DOMAIN)
@@ -194,10 +395,12 @@ def as_domain(obj: Any = None) -> MotionDomain:
     Parameters
     ----------
     obj : MotionDomain, Arm or None
+        A domain (returned as is), an arm, or None.
 
     Returns
     -------
     MotionDomain
+        The domain.
     """
     if isinstance(obj, MotionDomain):
         return obj

@@ -4,6 +4,9 @@ A thin adapter: the geometry and checkers are :class:`primsel.motion.arm.Arm`'s,
 features and packing :mod:`primsel.motion.problems`', adaptation
 :mod:`primsel.motion.adaptation`'s. Config: ``motion.arm`` (``link_lengths``, ``start``,
 ``goal``) and ``motion.problems`` (obstacle distribution and feature grid).
+
+The arm-only extensions (the collision-count selectors, the adaptation diagnostics) get
+the compiled arm of a domain from :func:`arm_of`, which refuses every other domain.
 """
 
 from __future__ import annotations
@@ -14,7 +17,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from primsel.motion.adaptation import AdaptParams, adapt_once, failure_rates
+from primsel.motion.adaptation.driver import adapt_once, failure_rates
+from primsel.motion.adaptation.params import DEFAULT_PARAMS, AdaptParams
 from primsel.motion.arm import DEFAULT_ARM, Arm
 from primsel.motion.problems import (
     Problem,
@@ -42,6 +46,7 @@ def make_arm(arm_cfg: Mapping) -> Arm:
     Returns
     -------
     Arm
+        The arm.
     """
     return Arm(
         link_lengths=tuple(arm_cfg["link_lengths"]),
@@ -56,12 +61,14 @@ def make_sampler(arm: Arm, problems_cfg: Mapping) -> ProblemSampler:
     Parameters
     ----------
     arm : Arm
+        The arm whose start and goal no obstacle may touch.
     problems_cfg : mapping
         ``min_obstacles``, ``max_obstacles``, ``box``, ``min_radius``, ``max_radius``.
 
     Returns
     -------
     ProblemSampler
+        The sampler.
     """
     return ProblemSampler(
         arm=arm,
@@ -84,6 +91,7 @@ def make_adapt_params(adapt_cfg: Mapping) -> AdaptParams:
     Returns
     -------
     AdaptParams
+        The parameters.
     """
     return AdaptParams(
         **{k: adapt_cfg[k] for k in ADAPT_KEYS}, time_limit_s=adapt_cfg["time_limit_s"]
@@ -125,6 +133,7 @@ class PlanarArmDomain:
         Returns
         -------
         PlanarArmDomain
+            The domain.
         """
         arm = make_arm(cfg["arm"]) if cfg.get("arm") else DEFAULT_ARM
         problems = cfg.get("problems")
@@ -139,10 +148,12 @@ class PlanarArmDomain:
         Parameters
         ----------
         arm : Arm or None
+            The arm.
 
         Returns
         -------
         PlanarArmDomain
+            The domain.
         """
         if arm is None:
             return cls()
@@ -172,11 +183,39 @@ class PlanarArmDomain:
         return self.arm.state_bounds()
 
     def checkers(self, problem: Problem, resolution: float):
-        """Compiled validity and motion checkers, see :meth:`Arm.checkers`."""
+        """Compiled validity and motion checkers, see :meth:`Arm.checkers`.
+
+        Parameters
+        ----------
+        problem : Problem
+            The obstacles.
+        resolution : float
+            Resolution e (rad per joint) of the motion checker.
+
+        Returns
+        -------
+        (callable, callable)
+            ``state_free(s) -> bool`` and ``motion_free(s1, s2) -> bool``.
+        """
         return self.arm.checkers(problem, resolution)
 
     def path_is_valid(self, path: np.ndarray, problem: Problem, resolution: float) -> bool:
-        """Exact check of the path densified at ``resolution``, see :meth:`Arm.path_is_valid`."""
+        """Exact check of the path densified at ``resolution``, see :meth:`Arm.path_is_valid`.
+
+        Parameters
+        ----------
+        path : numpy.ndarray
+            Waypoints (m, 4).
+        problem : Problem
+            The obstacles.
+        resolution : float
+            Resolution e (rad per joint).
+
+        Returns
+        -------
+        bool
+            True when no configuration of the densified path collides.
+        """
         return self.arm.path_is_valid(path, problem, resolution)
 
     # -------------------------------------------------------------- problems
@@ -187,11 +226,41 @@ class PlanarArmDomain:
         return self.sampler
 
     def sample(self, seed: int, stream: str, problem_id: int) -> Problem:
-        """See :meth:`ProblemSampler.sample`."""
+        """See :meth:`ProblemSampler.sample`.
+
+        Parameters
+        ----------
+        seed : int
+            The study's seed.
+        stream : str
+            The stream (pool) name.
+        problem_id : int
+            The problem's id in the stream.
+
+        Returns
+        -------
+        Problem
+            The problem.
+        """
         return self._need_sampler().sample(seed, stream, problem_id)
 
     def sample_many(self, seed: int, stream: str, problem_ids: Sequence[int]) -> list[Problem]:
-        """See :meth:`ProblemSampler.sample_many`."""
+        """See :meth:`ProblemSampler.sample_many`.
+
+        Parameters
+        ----------
+        seed : int
+            The study's seed.
+        stream : str
+            The stream (pool) name.
+        problem_ids : sequence of int
+            The ids to draw.
+
+        Returns
+        -------
+        list of Problem
+            The problems.
+        """
         return self._need_sampler().sample_many(seed, stream, problem_ids)
 
     def feature_grid(self) -> np.ndarray:
@@ -201,39 +270,121 @@ class PlanarArmDomain:
         return feature_grid(self._need_sampler().box, self.grid_n)
 
     def features(self, problems: Sequence[Problem]) -> np.ndarray:
-        """Distances from the grid vertices to the nearest obstacle (0 inside)."""
+        """Distances from the grid vertices to the nearest obstacle (0 inside).
+
+        Parameters
+        ----------
+        problems : sequence of Problem
+            The problems.
+
+        Returns
+        -------
+        numpy.ndarray
+            (n_problems, grid_n**2).
+        """
         return features(list(problems), self.feature_grid())
 
+    def empty_problem(self) -> Problem:
+        """A problem without obstacles."""
+        return Problem(np.zeros((0, 2)), np.zeros(0))
+
     def pack_problems(self, problems: Sequence[Problem]) -> dict[str, np.ndarray]:
-        """``centres``, ``radii``, ``counts``, ``n_rejected``, see :func:`pack_problems`."""
+        """See :func:`primsel.motion.problems.pack_problems`.
+
+        Parameters
+        ----------
+        problems : sequence of Problem
+            The problems.
+
+        Returns
+        -------
+        dict of numpy.ndarray
+            ``centres``, ``radii``, ``counts``, ``n_rejected``.
+        """
         return pack_problems(problems)
 
     def unpack_problems(self, packed: Mapping[str, np.ndarray]) -> list[Problem]:
-        """Inverse of :meth:`pack_problems`."""
+        """Inverse of :meth:`pack_problems`.
+
+        Parameters
+        ----------
+        packed : mapping
+            ``centres``, ``radii``, ``counts`` and optionally ``n_rejected`` (other keys
+            are ignored).
+
+        Returns
+        -------
+        list of Problem
+            The problems.
+        """
         return unpack_problems(
             packed["centres"], packed["radii"], packed["counts"], packed.get("n_rejected")
         )
 
     def problem_summary(self, problems: Sequence[Problem]) -> dict:
-        """Obstacle and rejected-draw counts of a pool."""
+        """Obstacle and rejected-draw counts of a pool.
+
+        Parameters
+        ----------
+        problems : sequence of Problem
+            The pool.
+
+        Returns
+        -------
+        dict
+            ``n_obstacles``, ``n_rejected_draws``.
+        """
         return {
             "n_obstacles": int(sum(p.n_obstacles for p in problems)),
             "n_rejected_draws": int(sum(p.n_rejected for p in problems)),
         }
 
     def pack_paths(self, paths: Sequence[np.ndarray | None]) -> dict[str, np.ndarray]:
-        """(m, 4) joint-space paths, see :func:`pack_paths`."""
+        """(m, 4) joint-space paths, see :func:`primsel.motion.problems.pack_paths`.
+
+        Parameters
+        ----------
+        paths : sequence of numpy.ndarray or None
+            The paths (None: unsolved).
+
+        Returns
+        -------
+        dict of numpy.ndarray
+            ``path_points``, ``path_offsets``.
+        """
         return pack_paths(paths, dim=self.state_dim)
 
     def unpack_paths(self, path_points: np.ndarray, path_offsets: np.ndarray) -> list:
-        """See :func:`unpack_paths`."""
+        """See :func:`primsel.motion.problems.unpack_paths`.
+
+        Parameters
+        ----------
+        path_points, path_offsets : numpy.ndarray
+            The packed paths.
+
+        Returns
+        -------
+        list of numpy.ndarray or None
+            The paths (None for an empty one).
+        """
         return unpack_paths(path_points, path_offsets)
 
     # -------------------------------------------------------------- adaptation
 
-    def adapt_params(self, adapt_cfg: Mapping) -> AdaptParams:
-        """See :func:`make_adapt_params`."""
-        return make_adapt_params(adapt_cfg)
+    def adapt_params(self, adapt_cfg: Mapping | None = None) -> AdaptParams:
+        """See :func:`make_adapt_params`.
+
+        Parameters
+        ----------
+        adapt_cfg : mapping, optional
+            The ``motion.adapt`` section; None: :data:`DEFAULT_PARAMS`.
+
+        Returns
+        -------
+        AdaptParams
+            The parameters.
+        """
+        return DEFAULT_PARAMS if adapt_cfg is None else make_adapt_params(adapt_cfg)
 
     def failure_rates(
         self,
@@ -247,7 +398,30 @@ class PlanarArmDomain:
         stream,
         params,
     ):
-        """The compiled kernel, :func:`primsel.motion.adaptation.failure_rates`."""
+        """The compiled kernel, :func:`primsel.motion.adaptation.driver.failure_rates`.
+
+        Parameters
+        ----------
+        paths : sequence of numpy.ndarray or None
+            The library's paths.
+        problems : sequence of Problem
+            The problems.
+        pair_problem_ids, pair_primitive_ids : numpy.ndarray
+            The pairs.
+        n_trials : int
+            Trials per pair.
+        seed : int
+            Seed of the random numbers.
+        stream : str
+            Name of the random stream.
+        params : AdaptParams
+            The adaptation parameters.
+
+        Returns
+        -------
+        (numpy.ndarray, dict)
+            Rates and stats, see :meth:`primsel.motion.domain.MotionDomain.failure_rates`.
+        """
         return failure_rates(
             paths,
             problems,
@@ -261,7 +435,28 @@ class PlanarArmDomain:
         )
 
     def adapt_once(self, path, problem, *, seed, stream, problem_id, primitive_id, trial, params):
-        """One trial, :func:`primsel.motion.adaptation.adapt_once`."""
+        """One trial, :func:`primsel.motion.adaptation.driver.adapt_once`.
+
+        Parameters
+        ----------
+        path : numpy.ndarray
+            Waypoint path (m, 4).
+        problem : Problem
+            The problem.
+        seed : int
+            Seed of the random numbers.
+        stream : str
+            Name of the random stream.
+        problem_id, primitive_id, trial : int
+            The ids that key the trial's random numbers.
+        params : AdaptParams
+            The adaptation parameters.
+
+        Returns
+        -------
+        (bool, numpy.ndarray, int, int)
+            Success, the adapted dense path, rounds, configuration checks.
+        """
         return adapt_once(
             path,
             problem,
@@ -302,3 +497,43 @@ class PlanarArmDomain:
             "feats": self.features([problem])[0],
             "box": self._need_sampler().box,
         }
+
+
+def arm_of(robot, needed_by: str) -> Arm:
+    """The compiled arm of an :class:`Arm` or of the planar-arm domain.
+
+    The capability check of the arm-only extensions (the collision-count selectors, the
+    adaptation diagnostics): every other domain is refused with a message naming
+    ``motion.domain``.
+
+    Parameters
+    ----------
+    robot : Arm, PlanarArmDomain or another domain
+        What the caller was given.
+    needed_by : str
+        What needs the arm, for the message (e.g. ``"selector fullscan"``).
+
+    Returns
+    -------
+    Arm
+        ``robot`` itself or the domain's ``arm``.
+
+    Raises
+    ------
+    ValueError
+        If ``robot`` is another motion domain.
+    TypeError
+        If ``robot`` is neither an arm nor a domain.
+    """
+    if isinstance(robot, Arm):
+        return robot
+    if isinstance(robot, PlanarArmDomain):
+        return robot.arm
+    name = getattr(robot, "name", None)
+    if isinstance(name, str):
+        raise ValueError(
+            f"{needed_by} needs the planar_arm domain (motion.domain: planar_arm), not {name}"
+        )
+    raise TypeError(
+        f"{needed_by} needs an Arm or the planar_arm domain, got {type(robot).__name__}"
+    )

@@ -5,7 +5,7 @@ Facts about the ``ompl`` 2.0.1 wheel (nanobind bindings) that shape this module:
 * A Python ``ob.MotionValidator`` subclass whose ``checkMotion(s1, s2)`` checks the whole edge
   in one compiled call gives far more roadmap vertices per second than a validity callback
   with OMPL's own discrete motion checking, so edges are checked by the planning space's
-  motion checker (for the arm, :func:`primsel.motion.arm.motion_collides` at the adaptation
+  motion checker (for the arm, :func:`primsel.motion.collision.motion_collides` at the adaptation
   resolution ``e``).
 * Every OMPL object is created inside :func:`plan` and only numpy arrays leave it
   (nanobind prints "leaked ..." at exit otherwise); states allocated from Python are never
@@ -75,11 +75,40 @@ class PlanningSpace(Protocol):
     def checkers(
         self, problem: Any, resolution: float
     ) -> tuple[Callable[[Any], bool], Callable[[Any, Any], bool]]:
-        """``(state_free(s), motion_free(s1, s2))`` of ``problem``; states are indexable
-        ``s[0] .. s[state_dim - 1]`` (OMPL states or arrays); True means collision-free."""
+        """Validity and motion checkers of ``problem`` for the planner.
+
+        Parameters
+        ----------
+        problem : object
+            A problem of this space.
+        resolution : float
+            Resolution e at which ``motion_free`` samples a straight motion (a space with
+            exact motion checks, such as the point robot, ignores it).
+
+        Returns
+        -------
+        state_free, motion_free : callable
+            ``state_free(s)`` and ``motion_free(s1, s2)``; states are indexable
+            ``s[0] .. s[state_dim - 1]`` (OMPL states or arrays); True means collision-free.
+        """
 
     def path_is_valid(self, path: np.ndarray, problem: Any, resolution: float) -> bool:
-        """True when the waypoint path (m, state_dim) is collision-free in ``problem``."""
+        """True when the waypoint path is collision-free in ``problem``.
+
+        Parameters
+        ----------
+        path : numpy.ndarray
+            Waypoints (m, state_dim).
+        problem : object
+            A problem of this space.
+        resolution : float
+            Resolution e of the check, as for :meth:`checkers`.
+
+        Returns
+        -------
+        bool
+            True when every segment passes the test ``motion_free`` applies to a motion.
+        """
 
 
 @dataclass(frozen=True)
@@ -130,7 +159,7 @@ def _path_array(path, dim: int) -> np.ndarray:
 
 def plan(
     problem: Any,
-    space: PlanningSpace | None = None,
+    space: PlanningSpace,
     *,
     seed: int = 0,
     termination: str = "time",
@@ -146,9 +175,9 @@ def plan(
     ----------
     problem : object
         A problem of ``space`` (handed to its checkers and path check only).
-    space : PlanningSpace, optional
+    space : PlanningSpace
         The robot: a :class:`~primsel.motion.domain.MotionDomain` or an
-        :class:`~primsel.motion.arm.Arm`; None means the study's default arm.
+        :class:`~primsel.motion.arm.Arm`.
     seed : int
         OMPL seed (``RNG.setSeed(seed % (2^31 - 1) + 1)`` before the planner exists).
     termination : {"time", "vertices"}
@@ -174,6 +203,13 @@ def plan(
     -------
     PlanResult
         The verified path (end points set exactly to the space's start and goal) or None.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``planner`` or ``termination``, RRTConnect without ``"time"``, a
+        non-positive ``time_limit_s`` (``"time"``), ``n_vertices < 3`` (``"vertices"``) or
+        a non-positive ``resolution``.
     """
     import ompl.base as ob
     import ompl.geometric as og
@@ -192,10 +228,6 @@ def plan(
     if not resolution > 0:
         raise ValueError(f"resolution must be positive, got {resolution}")
 
-    if space is None:
-        from primsel.motion.arm import DEFAULT_ARM
-
-        space = DEFAULT_ARM
     dim = int(space.state_dim)
     res = float(resolution)
     state_free, motion_free = space.checkers(problem, res)

@@ -15,7 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from primsel.motion.arm import Arm, link_collisions
+from primsel.motion.arm import Arm
+from primsel.motion.geometry import link_collisions
 from primsel.seeding import rng as keyed_rng
 
 
@@ -126,10 +127,37 @@ class ProblemSampler:
         )
 
     def sample_many(self, seed: int, pool: str, problem_ids: Sequence[int]) -> list[Problem]:
+        """The problems ``problem_ids`` of pool ``pool``: :meth:`sample` of each, in order.
+
+        Parameters
+        ----------
+        seed : int
+            The study's seed.
+        pool : str
+            The stream name of the pool.
+        problem_ids : sequence of int
+            Indices in the pool (>= 0), e.g. ``range(n)``; each problem depends only on its id.
+
+        Returns
+        -------
+        list of Problem
+            One problem per id.
+        """
         return [self.sample(seed, pool, int(i)) for i in problem_ids]
 
     def grid(self, n: int = 10) -> np.ndarray:
-        """The feature grid vertices (n*n, 2) over the task-space box, row-major in y then x."""
+        """The feature grid vertices (n*n, 2) over the task-space box, row-major in y then x.
+
+        Parameters
+        ----------
+        n : int
+            Vertices per side (>= 2).
+
+        Returns
+        -------
+        numpy.ndarray
+            :func:`feature_grid` of ``box`` and ``n``.
+        """
         return feature_grid(self.box, n)
 
 
@@ -166,6 +194,13 @@ def draw_discs(
     -------
     Problem
         The obstacles, with ``n_rejected`` the number of redrawn obstacles.
+
+    Raises
+    ------
+    ValueError
+        If ``problem_id`` is negative.
+    RuntimeError
+        If an obstacle is still blocked after ``max_redraws`` draws.
     """
     if problem_id < 0:
         raise ValueError(f"problem_id must be non-negative, got {problem_id}")
@@ -196,6 +231,23 @@ def feature_grid(box: float = 1.2, n: int = 10) -> np.ndarray:
 
     Vertex ``i * n + j`` is at ``(x_j, y_i)``, so ``features.reshape(n, n)`` is an image with
     rows along y (for a heat map use ``origin='lower'``).
+
+    Parameters
+    ----------
+    box : float
+        Half-width of the square (task-space units, m for the arm).
+    n : int
+        Vertices per side, with the ticks ``numpy.linspace(-box, box, n)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        The vertices, float64 (n*n, 2).
+
+    Raises
+    ------
+    ValueError
+        If ``n < 2``.
     """
     if n < 2:
         raise ValueError(f"the grid needs n >= 2 vertices per side, got {n}")
@@ -207,9 +259,27 @@ def feature_grid(box: float = 1.2, n: int = 10) -> np.ndarray:
 def features(problems: Problem | Sequence[Problem], grid: np.ndarray | None = None) -> np.ndarray:
     """Distance from each grid vertex to the nearest obstacle boundary, 0 inside an obstacle.
 
-    Returns (d,) for one problem or (n_problems, d) for a sequence, d = number of grid
-    vertices (100 for the default 10 x 10 grid). A problem without obstacles has no nearest
-    boundary: its features are +inf (rejected by the sampler, which draws >= 1 obstacle).
+    A problem without obstacles has no nearest boundary: its features are +inf (the
+    default sampler draws >= 1 obstacle).
+
+    Parameters
+    ----------
+    problems : Problem or sequence of Problem
+        One problem or several.
+    grid : numpy.ndarray, optional
+        Grid vertices (d, 2); None means :func:`feature_grid` with its defaults (box 1.2,
+        10 x 10, d = 100).
+
+    Returns
+    -------
+    numpy.ndarray
+        float64 (d,) for one problem or (n_problems, d) for a sequence: the distance
+        ``|vertex - centre| - radius`` to the nearest obstacle, clipped at 0.
+
+    Raises
+    ------
+    ValueError
+        If ``grid`` is not of shape (d, 2).
     """
     if grid is None:
         grid = feature_grid()
@@ -230,7 +300,17 @@ def features(problems: Problem | Sequence[Problem], grid: np.ndarray | None = No
 def pack_problems(problems: Sequence[Problem]) -> dict[str, np.ndarray]:
     """Problems as padded arrays for .npz storage: centres (n, M, 2), radii (n, M), counts (n,).
 
-    Padding is NaN; ``n_rejected`` (n,) keeps the rejection counts.
+    Parameters
+    ----------
+    problems : sequence of Problem
+        The problems, in order.
+
+    Returns
+    -------
+    dict
+        ``centres`` float64 (n, M, 2) and ``radii`` float64 (n, M), M the largest obstacle
+        count, padded with NaN; ``counts`` int64 (n,) obstacles per problem; ``n_rejected``
+        int64 (n,) the sampler's rejection counts.
     """
     n = len(problems)
     m = max((p.n_obstacles for p in problems), default=0)
@@ -250,7 +330,30 @@ def pack_problems(problems: Sequence[Problem]) -> dict[str, np.ndarray]:
 def unpack_problems(
     centres: np.ndarray, radii: np.ndarray, counts: np.ndarray, n_rejected: np.ndarray | None = None
 ) -> list[Problem]:
-    """Inverse of :func:`pack_problems`."""
+    """Inverse of :func:`pack_problems`.
+
+    Parameters
+    ----------
+    centres : numpy.ndarray
+        Padded centres (n, M, 2).
+    radii : numpy.ndarray
+        Padded radii (n, M).
+    counts : numpy.ndarray
+        Obstacles per problem (n,), ``0 <= counts[i] <= M``; padding beyond them is ignored.
+    n_rejected : numpy.ndarray, optional
+        Rejection counts (n,); None means 0 for every problem.
+
+    Returns
+    -------
+    list of Problem
+        Problem i has the first ``counts[i]`` obstacles of row i (copies).
+
+    Raises
+    ------
+    ValueError
+        If the shapes do not match or a count is out of range; ``Problem`` raises it too for
+        non-finite or non-positive obstacle values.
+    """
     centres = np.asarray(centres, dtype=np.float64)
     radii = np.asarray(radii, dtype=np.float64)
     counts = np.asarray(counts, dtype=np.int64)
@@ -286,6 +389,11 @@ def pack_paths(paths: Sequence[np.ndarray | None], dim: int = 4) -> dict[str, np
     dict
         ``path_points`` (float64) and ``path_offsets`` (int64): path i is
         ``path_points[path_offsets[i]:path_offsets[i + 1]]``.
+
+    Raises
+    ------
+    ValueError
+        If a path is not of shape (m, dim).
     """
     arrays = [np.zeros((0, dim)) if p is None else np.asarray(p, dtype=np.float64) for p in paths]
     for i, a in enumerate(arrays):
@@ -298,7 +406,20 @@ def pack_paths(paths: Sequence[np.ndarray | None], dim: int = 4) -> dict[str, np
 
 
 def unpack_paths(path_points: np.ndarray, path_offsets: np.ndarray) -> list[np.ndarray | None]:
-    """Inverse of :func:`pack_paths` (empty paths come back as ``None``)."""
+    """Inverse of :func:`pack_paths` (empty paths come back as ``None``).
+
+    Parameters
+    ----------
+    path_points : numpy.ndarray
+        All waypoints, concatenated (sum m_i, dim).
+    path_offsets : numpy.ndarray
+        Start of every path in ``path_points`` and the total, int (n+1,).
+
+    Returns
+    -------
+    list of numpy.ndarray or None
+        Path i as a float64 copy (m_i, dim), or None where ``m_i == 0`` (an unsolved problem).
+    """
     offsets = np.asarray(path_offsets, dtype=np.int64)
     out: list[np.ndarray | None] = []
     for a, b in zip(offsets[:-1], offsets[1:], strict=True):

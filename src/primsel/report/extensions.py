@@ -152,9 +152,9 @@ def scaling_crossovers(
         if fastest:
             at = crossover_size(fits[m], fits[fastest])
             parts.append(f"slower than {SCALING_LABELS[fastest]} from {at:.0f}")
-        parts.append(
-            f"slower than the full scan from {crossover_size(fits[m], fits['fullscan']):.0f}"
-        )
+        if "fullscan" in fits:
+            at = crossover_size(fits[m], fits["fullscan"])
+            parts.append(f"slower than the full scan from {at:.0f}")
         parts.append(
             "its selection alone reaches one measured adaptation attempt "
             f"({adapt_s * 1e3:.1f} ms) at {size_reaching(fits[m], adapt_s):.0f} and the "

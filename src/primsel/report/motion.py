@@ -7,37 +7,6 @@ import numpy as np
 from primsel.report.plots import plt, save_figure
 from primsel.report.tables import LEARNER_LABELS, markdown_table
 
-#: Keys of ``diag["budget"]`` that are wall-time measurements (saved apart from the rest).
-BUDGET_TIMING_KEYS = (
-    "kernel_seconds_per_check_one_thread",
-    "kernel_seconds_per_round_wall",
-    "kernel_threads",  # the job's thread count: differs between a 1- and a 2-core run
-    "projected_full_study_seconds",
-    "reference_failure_seconds_at_default",
-    "reference_rounds_in_cutoff",
-    "reference_seconds_per_round",
-)
-
-
-def split_timings(diag: dict) -> tuple[dict, dict]:
-    """(diagnostics without wall times, the wall times): the first is reproducible.
-
-    Parameters
-    ----------
-    diag : dict
-        :func:`primsel.motion.adaptation.adaptation_diagnostics`'s result (not modified).
-
-    Returns
-    -------
-    rates : dict
-        ``diag`` with the :data:`BUDGET_TIMING_KEYS` removed from ``diag["budget"]``.
-    timing : dict
-        Those keys and their values (the ones present).
-    """
-    budget = dict(diag["budget"])
-    timing = {k: budget.pop(k) for k in BUDGET_TIMING_KEYS if k in budget}
-    return {**diag, "budget": budget}, timing
-
 
 def adaptation_report_markdown(diag: dict) -> str:
     """The adaptation report: (a) the length cap, (b) the round budget, (c) the histogram.

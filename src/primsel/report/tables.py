@@ -140,6 +140,38 @@ def markdown_table(header: list[str], rows: list[list[str]]) -> str:
     return "\n".join(lines) + "\n"
 
 
+#: How a metric is named in a table heading.
+METRIC_TITLES = {
+    "test_loss": "average test loss",
+    "train_loss": "average train loss",
+    "test_accuracy": "test accuracy",
+}
+
+
+def metric_tables_markdown(summary: pd.DataFrame, metrics, datasets: list[str], title: str) -> str:
+    """One :func:`paper_layout_markdown` section per metric, headed ``title: <metric>``.
+
+    Parameters
+    ----------
+    summary : pandas.DataFrame
+        A :func:`summarise` table.
+    metrics : sequence of str
+        Metrics shown, one section each, in order.
+    datasets : list of str
+        Columns, in order.
+    title : str
+        The table's title (e.g. ``"Table I: synthetic datasets"``).
+
+    Returns
+    -------
+    str
+    """
+    return "\n".join(
+        paper_layout_markdown(summary, m, datasets, f"{title}: {METRIC_TITLES.get(m, m)}")
+        for m in metrics
+    )
+
+
 def paper_layout_markdown(
     summary: pd.DataFrame, metric: str, datasets: list[str], title: str
 ) -> str:

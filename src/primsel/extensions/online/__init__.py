@@ -5,10 +5,13 @@ adaptation, 1 s per plan); this package runs the pipeline and times every stage 
 (docs/online.md):
 
 1. **select** a primitive (one query, wall time of the call);
-2. **adapt** it once (:func:`primsel.motion.adaptation.adapt_once`: one trial with the
-   study's round budget, ``AdaptParams``);
+2. **adapt** it once (the domain's ``adapt_once``: one trial with the study's round budget,
+   the domain's ``adapt_params``);
 3. on failure, **plan from scratch** with :func:`primsel.motion.planning.plan` (PRM* for
    ``plan_time_s``, the paper's baseline, or RRTConnect to its first solution).
+
+The robot is a motion domain (:mod:`primsel.motion.domain`); the collision-count selectors
+(Lightning, the full scan) run on the planar_arm domain only.
 
 Modules
 -------

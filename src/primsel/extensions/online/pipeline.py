@@ -14,6 +14,11 @@ Readings and choices:
 * Selection is a callable ``select(i) -> primitive index`` (``i`` = position in
   ``problems``), so feature-space selectors and collision-count selectors (which need the
   geometry) run through the same loop; :func:`make_select_fn` builds it.
+* The robot is a :class:`~primsel.motion.domain.MotionDomain` (an
+  :class:`~primsel.motion.arm.Arm` is taken as the planar-arm domain of that arm):
+  problems and paths are the domain's, adapted by ``domain.adapt_once`` and planned by
+  :func:`~primsel.motion.planning.plan` in the domain. The collision-count selectors count
+  collisions of the planar arm and refuse other domains.
 * Planners: :func:`primsel.motion.planning.plan` with ``planner="prmstar"`` (for
   ``plan_time_s``, or to a fixed roadmap size) or ``planner="rrtconnect"`` (stopped at the
   first solution, ``time_limit_s`` only a cap); both simplify and verify the path exactly
@@ -30,9 +35,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from primsel.extensions.collision_count import CollisionCountSelector
-from primsel.motion.adaptation import DEFAULT_PARAMS, AdaptParams, adapt_once
-from primsel.motion.arm import DEFAULT_ARM, Arm
+from primsel.motion.domain import MotionDomain, as_domain
 from primsel.motion.planning import (
     DEFAULT_RESOLUTION,
     PLANNERS,
@@ -40,7 +43,6 @@ from primsel.motion.planning import (
     path_length,
     plan,
 )
-from primsel.motion.problems import Problem
 from primsel.seeding import derive_seed
 from primsel.selection.simple import RandomSelector
 
@@ -68,8 +70,8 @@ def plan_seed(seed: int, problem_id: int) -> int:
 
 def _run_planner(
     name: str,
-    problem: Problem,
-    arm: Arm,
+    problem,
+    domain: MotionDomain,
     seed: int,
     time_limit_s: float,
     resolution: float,
@@ -79,7 +81,7 @@ def _run_planner(
     ``n_vertices`` roadmap vertices when given."""
     return plan(
         problem,
-        arm,
+        domain,
         seed=seed,
         termination="time" if n_vertices is None else "vertices",
         time_limit_s=time_limit_s,
@@ -89,25 +91,23 @@ def _run_planner(
     )
 
 
-def _warm_planner(name: str, arm: Arm, resolution: float) -> None:
+def _warm_planner(name: str, domain: MotionDomain, resolution: float) -> None:
     """Import OMPL and run the planner once on an empty problem (untimed)."""
-    empty = Problem(np.zeros((0, 2)), np.zeros(0))
+    empty = domain.empty_problem()
     if name == "prmstar":
-        plan(empty, arm, termination="vertices", n_vertices=3, resolution=resolution)
+        plan(empty, domain, termination="vertices", n_vertices=3, resolution=resolution)
     else:
-        plan(empty, arm, time_limit_s=0.05, resolution=resolution, planner=name)
+        plan(empty, domain, time_limit_s=0.05, resolution=resolution, planner=name)
 
 
 # --------------------------------------------------------------------------- inputs
 
 
-def _check_problems(problems, problem_ids) -> tuple[list[Problem], np.ndarray]:
+def _check_problems(problems, problem_ids) -> tuple[list, np.ndarray]:
+    """The problems as a list (opaque: only the domain reads them) and their ids."""
     problems = list(problems)
     if not problems:
         raise ValueError("need at least one problem")
-    for i, p in enumerate(problems):
-        if not isinstance(p, Problem):
-            raise TypeError(f"problems[{i}] is a {type(p).__name__}, not a Problem")
     if problem_ids is None:
         ids = np.arange(len(problems), dtype=np.int64)
     else:
@@ -132,13 +132,19 @@ def _check_planner(name, allow_none: bool = False) -> str | None:
 # --------------------------------------------------------------------------- selection
 
 
+def _is_geometry_selector(selector) -> bool:
+    """True for a selector that reads the library's paths and the problems, not features
+    (the collision-count selectors: ``prepare`` and ``select_problems``)."""
+    return hasattr(selector, "prepare") and hasattr(selector, "select_problems")
+
+
 def make_select_fn(
     selector,
     *,
     X=None,
     paths: Sequence[np.ndarray] | None = None,
-    problems: Sequence[Problem] | None = None,
-    arm: Arm = DEFAULT_ARM,
+    problems: Sequence | None = None,
+    domain: MotionDomain | None = None,
     query_ids=None,
 ) -> Callable[[int], int]:
     """A ``select(i) -> primitive index`` callable for the i-th online problem.
@@ -149,8 +155,10 @@ def make_select_fn(
         * a :class:`~primsel.selection.base.PrimitiveSelector` (anything with
           ``select(X)`` taking features): ``select(i)`` runs ``selector.select(X[i:i+1])``,
           one query as online (a global metric queries its k-d tree);
-        * a :class:`~primsel.extensions.collision_count.CollisionCountSelector`
-          (Lightning, full scan): its :meth:`prepare` densifies the library and makes
+        * a selector of the geometry, with ``prepare(paths, problems, domain, query_ids)``
+          and ``select_problems`` (the collision-count selectors of
+          :mod:`primsel.extensions.collision_count`, Lightning and the full scan, which
+          need the planar_arm domain): its ``prepare`` densifies the library and makes
           Lightning's candidate draws here, outside any timing, as ``select_problems``
           does; ``select(i)`` is then the timed part of ``select_problems`` for problem i
           (obstacle tables, invalid-state counts, argmin), with the same result;
@@ -161,12 +169,12 @@ def make_select_fn(
         * a plain callable ``select(i) -> index``, returned unchanged.
     X : (n, d) array, optional
         The problems' features (feature-space selectors).
-    paths : sequence of (m_j, 4) arrays, optional
-        The library's waypoint paths (collision-count selectors).
-    problems : sequence of Problem, optional
-        The online problems (collision-count selectors).
-    arm : Arm
-        The arm (collision-count selectors).
+    paths : sequence of (m_j, state_dim) arrays, optional
+        The library's waypoint paths (geometry selectors).
+    problems : sequence, optional
+        The online problems of ``domain`` (geometry selectors).
+    domain : MotionDomain or Arm, optional
+        The robot (geometry selectors); None: the default arm.
     query_ids : sequence of int, optional
         The problems' stable ids, keying Lightning's candidate draw (default 0..n-1).
 
@@ -175,10 +183,10 @@ def make_select_fn(
     callable
         ``select(i) -> int``, the library index chosen for problem ``i``.
     """
-    if isinstance(selector, CollisionCountSelector):
+    if _is_geometry_selector(selector):
         if paths is None or problems is None:
             raise ValueError("a collision-count selector needs paths and problems")
-        query = selector.prepare(paths, problems, arm, query_ids)
+        query = selector.prepare(paths, problems, as_domain(domain), query_ids)
 
         def select_cc(i: int) -> int:
             return query(i)[0]
@@ -218,13 +226,13 @@ def make_select_fn(
 
 def run_online(
     selector,
-    problems: Sequence[Problem],
+    problems: Sequence,
     problem_ids=None,
     X=None,
     paths: Sequence[np.ndarray | None] | None = None,
-    arm: Arm = DEFAULT_ARM,
+    domain: MotionDomain | None = None,
     *,
-    adapt_params: AdaptParams = DEFAULT_PARAMS,
+    adapt_params=None,
     plan_time_s: float = 1.0,
     seed: int = 0,
     fallback: str | None = "prmstar",
@@ -241,31 +249,34 @@ def run_online(
     ----------
     selector : selector or callable
         A selector object or a callable ``select(i)``; an object is wrapped by
-        :func:`make_select_fn` with ``X``, ``paths``, ``problems``, ``arm`` and
+        :func:`make_select_fn` with ``X``, ``paths``, ``problems``, ``domain`` and
         ``problem_ids``.
-    problems : sequence of n Problem
-        The online problems.
+    problems : sequence of n problems
+        The online problems (of ``domain``).
     problem_ids : (n,) int array, optional
         Their stable ids, keying the adaptation and planner random numbers (default 0..n-1).
     X : (n, d) array, optional
         Their features (feature-space selectors).
-    paths : sequence of (m_j, 4) arrays
+    paths : sequence of (m_j, state_dim) arrays
         The library's waypoint paths (index = primitive id).
-    arm : Arm
-        The arm.
-    adapt_params : AdaptParams
-        The adaptation's settings (its round budget and resolution e).
+    domain : MotionDomain or Arm, optional
+        The robot; None: the default arm.
+    adapt_params : object, optional
+        The adaptation's settings, ``domain.adapt_params`` of a ``motion.adapt`` section
+        (its round budget and resolution e); None: the domain's defaults.
     plan_time_s : float
         The PRM* fallback's time, or RRTConnect's cap.
     seed : int
         Seed of the adaptation trial and (through :func:`plan_seed`) of the planner.
     fallback : {"prmstar", "rrtconnect", None}
         The planner run when the adaptation fails; None: failures stay failures.
-    stream, trial : str, int
-        The adaptation trial's random-number key (with seed, problem and primitive id).
+    stream : str
+        The adaptation trial's random stream (with seed, problem and primitive id).
+    trial : int
+        The adaptation trial's index in that stream.
     warmup : bool
-        Call ``select(0)``, one adaptation on an empty problem and the fallback planner
-        once, untimed, before the loop.
+        Call ``select(0)``, one adaptation in ``domain.empty_problem()`` and the fallback
+        planner once, untimed, before the loop.
     return_paths : bool
         Also return the final paths.
     progress : callable, optional
@@ -282,9 +293,9 @@ def run_online(
         ``adapt_rounds``, ``adapt_checks``, ``fallback_ran``, ``fallback_success``,
         ``fallback_s`` (wall time of the planner call, 0 when it did not run),
         ``fallback_solve_s`` (time inside OMPL's solve), ``total_s`` (sum of the stages),
-        ``success`` (a verified path came out), ``path_length`` (joint-space length of the
+        ``success`` (a verified path came out), ``path_length`` (state-space length of the
         final path, NaN without one); with ``return_paths`` also ``paths``, a list of the
-        final (m, 4) paths (None without one).
+        final (m, state_dim) paths (None without one).
     """
     if fallback_vertices is not None and (
         isinstance(fallback_vertices, bool)
@@ -292,10 +303,9 @@ def run_online(
         or fallback_vertices < 3
     ):
         raise ValueError(f"fallback_vertices must be an integer >= 3, got {fallback_vertices!r}")
-    if not isinstance(adapt_params, AdaptParams):
-        raise TypeError("adapt_params must be an AdaptParams")
-    if not isinstance(arm, Arm):
-        raise TypeError(f"arm must be a primsel.motion.arm.Arm, got {type(arm).__name__}")
+    domain = as_domain(domain)
+    if adapt_params is None:
+        adapt_params = domain.adapt_params()
     if not plan_time_s > 0:
         raise ValueError(f"plan_time_s must be positive, got {plan_time_s}")
     fallback = _check_planner(fallback, allow_none=True)
@@ -306,7 +316,9 @@ def run_online(
     n = len(problems)
     if X is not None and np.shape(X)[0] != n:
         raise ValueError(f"X has {np.shape(X)[0]} rows for {n} problems")
-    select = make_select_fn(selector, X=X, paths=paths, problems=problems, arm=arm, query_ids=ids)
+    select = make_select_fn(
+        selector, X=X, paths=paths, problems=problems, domain=domain, query_ids=ids
+    )
     res = adapt_params.resolution
 
     if warmup:
@@ -314,9 +326,18 @@ def run_online(
         some = next((p for p in paths if p is not None), None)
         if some is None:
             raise ValueError("every library path is None")
-        adapt_once(some, Problem(np.zeros((0, 2)), np.zeros(0)), params=adapt_params, arm=arm)
+        domain.adapt_once(
+            some,
+            domain.empty_problem(),
+            seed=0,
+            stream=stream,
+            problem_id=0,
+            primitive_id=0,
+            trial=0,
+            params=adapt_params,
+        )
         if fallback is not None:
-            _warm_planner(fallback, arm, res)
+            _warm_planner(fallback, domain, res)
 
     out = {
         "problem_id": ids.copy(),
@@ -343,7 +364,7 @@ def run_online(
             raise TypeError(f"select({i}) returned {j!r}, not a primitive index")
         if not 0 <= j < len(paths) or paths[j] is None:
             raise ValueError(f"select({i}) returned {j}, which is not a library path")
-        ok, adapted, rounds, checks = adapt_once(
+        ok, adapted, rounds, checks = domain.adapt_once(
             paths[j],
             problem,
             seed=seed,
@@ -352,7 +373,6 @@ def run_online(
             primitive_id=int(j),
             trial=trial,
             params=adapt_params,
-            arm=arm,
         )
         t2 = time.perf_counter()
         out["selected"][i] = j
@@ -369,7 +389,7 @@ def run_online(
             r = _run_planner(
                 fallback,
                 problem,
-                arm,
+                domain,
                 plan_seed(seed, ids[i]),
                 plan_time_s,
                 res,
@@ -392,8 +412,8 @@ def run_online(
 
 
 def run_planner_baseline(
-    problems: Sequence[Problem],
-    arm: Arm = DEFAULT_ARM,
+    problems: Sequence,
+    domain: MotionDomain | None = None,
     planner: str = "prmstar",
     time_limit_s: float = 1.0,
     seed: int = 0,
@@ -407,10 +427,10 @@ def run_planner_baseline(
 
     Parameters
     ----------
-    problems : sequence of n Problem
-        The problems.
-    arm : Arm
-        The arm.
+    problems : sequence of n problems
+        The problems (of ``domain``).
+    domain : MotionDomain or Arm, optional
+        The robot; None: the default arm.
     planner : {"prmstar", "rrtconnect"}
         PRM* for ``time_limit_s`` (the paper's baseline, 1 s) or RRTConnect to its first
         solution.
@@ -421,9 +441,9 @@ def run_planner_baseline(
     problem_ids : (n,) int array, optional
         The problems' stable ids, keying the planner seeds (default 0..n-1).
     resolution : float
-        The joint-space resolution e of the motion checks and the verification.
+        The resolution e of the motion checks and the verification.
     warmup : bool
-        Run the planner once on an empty problem, untimed, before the loop.
+        Run the planner once in ``domain.empty_problem()``, untimed, before the loop.
     progress : callable, optional
         ``progress(done, out)`` as in :func:`run_online`.
 
@@ -435,14 +455,13 @@ def run_planner_baseline(
         ``path_length`` (NaN when unsolved), ``vertices``.
     """
     planner = _check_planner(planner)
-    if not isinstance(arm, Arm):
-        raise TypeError(f"arm must be a primsel.motion.arm.Arm, got {type(arm).__name__}")
+    domain = as_domain(domain)
     if not time_limit_s > 0:
         raise ValueError(f"time_limit_s must be positive, got {time_limit_s}")
     problems, ids = _check_problems(problems, problem_ids)
     n = len(problems)
     if warmup:
-        _warm_planner(planner, arm, resolution)
+        _warm_planner(planner, domain, resolution)
     out = {
         "problem_id": ids.copy(),
         "total_s": np.zeros(n),
@@ -453,7 +472,9 @@ def run_planner_baseline(
     }
     for i, problem in enumerate(problems):
         t0 = time.perf_counter()
-        r = _run_planner(planner, problem, arm, plan_seed(seed, ids[i]), time_limit_s, resolution)
+        r = _run_planner(
+            planner, problem, domain, plan_seed(seed, ids[i]), time_limit_s, resolution
+        )
         out["total_s"][i] = time.perf_counter() - t0
         out["solve_s"][i] = r.seconds
         out["success"][i] = r.solved

@@ -9,39 +9,42 @@ from collections.abc import Callable
 import numpy as np
 
 from primsel.extensions.online.pipeline import run_online, run_planner_baseline
-from primsel.motion.adaptation import AdaptParams
-from primsel.motion.arm import Arm
+from primsel.motion.domain import MotionDomain, as_domain
 from primsel.motion.planning import DEFAULT_RESOLUTION
-from primsel.motion.problems import unpack_paths, unpack_problems
 
 log = logging.getLogger(__name__)
 
 
-def study_inputs(data: dict, n_problems: int) -> dict:
+def study_inputs(data: dict, n_problems: int, domain: MotionDomain | None = None) -> dict:
     """The first ``n_problems`` test problems of a motion study's data and its library.
 
     Parameters
     ----------
     data : dict of arrays
-        A motion study's ``data.npz`` (``test_X``, ``test_centres``, ``test_radii``,
-        ``test_counts``, ``primitive_path_points``, ``primitive_path_offsets``).
+        A motion study's ``data.npz`` (``test_X``, the packed test problems
+        ``test_<key>``, ``primitive_path_points``, ``primitive_path_offsets``).
     n_problems : int
         How many test problems to take (fewer if the data has fewer).
+    domain : MotionDomain or Arm, optional
+        The domain that packed them (None: the default arm).
 
     Returns
     -------
     dict
-        ``problems`` (list of :class:`~primsel.motion.problems.Problem`), ``problem_ids``
-        (their test indices, which key the adaptation and planner seeds), ``X`` (their
-        features) and ``paths`` (the library's waypoint paths).
+        ``problems`` (the domain's problems), ``problem_ids`` (their test indices, which
+        key the adaptation and planner seeds), ``X`` (their features) and ``paths`` (the
+        library's waypoint paths).
     """
+    domain = as_domain(domain)
     n = min(int(n_problems), data["test_X"].shape[0])
-    problems = unpack_problems(data["test_centres"], data["test_radii"], data["test_counts"])
+    packed = {k.removeprefix("test_"): v for k, v in data.items() if k.startswith("test_")}
+    problems = domain.unpack_problems(packed)
+    paths = domain.unpack_paths(data["primitive_path_points"], data["primitive_path_offsets"])
     return {
         "problems": problems[:n],
         "problem_ids": np.arange(n),
         "X": data["test_X"][:n],
-        "paths": unpack_paths(data["primitive_path_points"], data["primitive_path_offsets"]),
+        "paths": paths,
     }
 
 
@@ -68,10 +71,10 @@ def run_method(
     selector=None,
     *,
     n_problems: int,
-    arm: Arm,
+    domain: MotionDomain,
     seed: int,
     plan_time_s: float,
-    adapt_params: AdaptParams | None = None,
+    adapt_params=None,
     resolution: float = DEFAULT_RESOLUTION,
     log_every: int = 10,
 ) -> dict[str, np.ndarray]:
@@ -85,22 +88,23 @@ def run_method(
         The method's name: a planner of :data:`~primsel.motion.planning.PLANNERS` when
         ``selector`` is None.
     selector : selector, optional
-        A learner or a collision-count selector: run select -> adapt once -> PRM* fallback
-        (:func:`~primsel.extensions.online.pipeline.run_online`).  None: plan every problem
-        from scratch with planner ``method``
+        A learner or a collision-count selector (planar_arm only): run select -> adapt
+        once -> PRM* fallback (:func:`~primsel.extensions.online.pipeline.run_online`).
+        None: plan every problem from scratch with planner ``method``
         (:func:`~primsel.extensions.online.pipeline.run_planner_baseline`).
     n_problems : int
         How many test problems (fewer if the data has fewer; a warning is logged).
-    arm : Arm
-        The arm.
+    domain : MotionDomain or Arm
+        The robot.
     seed : int
         The motion seed of the data (keys the adaptation and planner seeds).
     plan_time_s : float
         The PRM* fallback's time; for a planner, PRM*'s time or RRTConnect's cap.
-    adapt_params : AdaptParams, optional
-        The adaptation's settings (needed with a selector).
+    adapt_params : object, optional
+        The adaptation's settings, ``domain.adapt_params`` of the ``motion.adapt`` section
+        (needed with a selector).
     resolution : float
-        A planner's joint-space resolution e.
+        A planner's resolution e.
     log_every : int
         Log the progress every ``log_every`` problems.
 
@@ -109,7 +113,8 @@ def run_method(
     dict of (n,) arrays
         The run: per-problem arrays of ``run_online`` or ``run_planner_baseline``.
     """
-    d = study_inputs(data, n_problems)
+    domain = as_domain(domain)
+    d = study_inputs(data, n_problems, domain)
     n = len(d["problems"])
     if n < n_problems:
         log.warning("only %d test problems, %d requested", n, n_problems)
@@ -119,7 +124,7 @@ def run_method(
     if selector is None:
         out = run_planner_baseline(
             d["problems"],
-            arm,
+            domain,
             method,
             plan_time_s,
             seed,
@@ -136,7 +141,7 @@ def run_method(
             d["problem_ids"],
             d["X"],
             d["paths"],
-            arm,
+            domain,
             adapt_params=adapt_params,
             plan_time_s=plan_time_s,
             seed=seed,

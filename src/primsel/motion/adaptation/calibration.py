@@ -17,6 +17,55 @@ from primsel.motion.adaptation.reference import failure_rates_reference
 from primsel.motion.arm import DEFAULT_ARM, Arm
 from primsel.motion.problems import Problem
 
+#: Keys of ``diag["budget"]`` that are wall-time measurements (saved apart from the rest).
+BUDGET_TIMING_KEYS = (
+    "kernel_seconds_per_check_one_thread",
+    "kernel_seconds_per_round_wall",
+    "kernel_threads",  # the job's thread count: differs between a 1- and a 2-core run
+    "projected_full_study_seconds",
+    "reference_failure_seconds_at_default",
+    "reference_rounds_in_cutoff",
+    "reference_seconds_per_round",
+)
+
+
+def split_timings(diag: dict) -> tuple[dict, dict]:
+    """(diagnostics without wall times, the wall times): the first is reproducible.
+
+    Parameters
+    ----------
+    diag : dict
+        :func:`adaptation_diagnostics`'s result (not modified).
+
+    Returns
+    -------
+    rates : dict
+        ``diag`` with the :data:`BUDGET_TIMING_KEYS` removed from ``diag["budget"]``.
+    timing : dict
+        Those keys and their values (the ones present).
+    """
+    budget = dict(diag["budget"])
+    timing = {k: budget.pop(k) for k in BUDGET_TIMING_KEYS if k in budget}
+    return {**diag, "budget": budget}, timing
+
+
+def join_timings(rates: dict, timing: dict) -> dict:
+    """The inverse of :func:`split_timings`: the diagnostics with their wall times back.
+
+    Parameters
+    ----------
+    rates : dict
+        ``adaptation_diagnostics.json`` (the reproducible part).
+    timing : dict
+        ``adaptation_timing.json`` (the wall times).
+
+    Returns
+    -------
+    dict
+        The diagnostics as :func:`adaptation_diagnostics` returned them.
+    """
+    return {**rates, "budget": {**rates["budget"], **timing}}
+
 
 def adaptation_diagnostics(
     paths: Sequence[np.ndarray | None],

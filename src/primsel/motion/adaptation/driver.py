@@ -19,7 +19,8 @@ from primsel.motion.adaptation.packing import (
     TrialSettings,
 )
 from primsel.motion.adaptation.params import DEFAULT_PARAMS, AdaptParams
-from primsel.motion.arm import DEFAULT_ARM, Arm, check_path_array, densify
+from primsel.motion.arm import DEFAULT_ARM, Arm
+from primsel.motion.collision import check_path_array, densify
 from primsel.motion.problems import Problem
 from primsel.motion.rng import seed_key, trial_key
 
@@ -95,6 +96,14 @@ def failure_rates(
         ``trials``, ``trials_per_s``, ``checks``, ...). With ``return_trials``,
         ``stats['trials_detail']`` holds the per-trial arrays (``pair``, ``trial``,
         ``success``, ``rounds``, ``checks``, ``cap_hit``, ``max_length_ratio``).
+
+    Raises
+    ------
+    ValueError
+        If ``n_trials < 1``, there are no pairs, the pair arrays differ in length or do not
+        index ``problems`` and ``paths``, a pair uses a None path, or a used path is invalid.
+    TypeError
+        If ``params`` is not an :class:`AdaptParams` or a used problem is not a Problem.
     """
     if n_trials < 1:
         raise ValueError(f"n_trials must be >= 1, got {n_trials}")
@@ -240,6 +249,13 @@ def adapt_once(
         Rounds performed.
     n_checks : int
         Configuration checks performed.
+
+    Raises
+    ------
+    ValueError
+        For an invalid ``path`` (:func:`primsel.motion.collision.check_path_array`).
+    TypeError
+        If ``problem`` is not a :class:`~primsel.motion.problems.Problem`.
     """
     path = check_path_array(path)
     if not isinstance(problem, Problem):

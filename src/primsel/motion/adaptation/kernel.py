@@ -13,7 +13,8 @@ import numba
 import numpy as np
 
 from primsel.motion.adaptation.packing import ObstacleTables
-from primsel.motion.arm import config_collides, n_steps, sincos
+from primsel.motion.collision import config_collides, n_steps
+from primsel.motion.geometry import sincos
 from primsel.motion.rng import normal_pair, trial_key
 
 
@@ -34,7 +35,7 @@ def _tables_of(tables, i):
 
 @numba.njit(cache=True, inline="always")
 def _config_collides(C, i, lengths, tables):
-    """Whether configuration C[i] collides (:func:`primsel.motion.arm.config_collides`)."""
+    """Whether configuration C[i] collides (:func:`primsel.motion.collision.config_collides`)."""
     return config_collides(
         C[i, 0],
         C[i, 1],
@@ -71,7 +72,7 @@ def _link_hits(P, ka, cx, cy, r2, hit, m):
 def batch_collide(Q, m, lengths, tables, P, hit):
     """Collision flags of a batch of configurations laid out per joint.
 
-    Same arithmetic as :func:`primsel.motion.arm.config_collides`, organised as loops over
+    Same arithmetic as :func:`primsel.motion.collision.config_collides`, organised as loops over
     configurations so LLVM vectorises the kinematics and the segment tests (~2.5x faster
     than checking configuration by configuration).
 

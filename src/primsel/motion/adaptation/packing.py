@@ -13,7 +13,8 @@ from typing import NamedTuple
 import numpy as np
 
 from primsel.motion.adaptation.params import AdaptParams
-from primsel.motion.arm import N_LINKS, check_path_array, densify
+from primsel.motion.collision import check_path_array, densify
+from primsel.motion.geometry import N_LINKS
 from primsel.motion.problems import Problem
 
 
@@ -47,6 +48,13 @@ class ObstacleTables(NamedTuple):
         -------
         ObstacleTables
             Arrays with a leading axis of ``len(problems)``.
+
+        Raises
+        ------
+        ValueError
+            If ``problems`` is empty.
+        TypeError
+            If an element is not a :class:`~primsel.motion.problems.Problem`.
         """
         if len(problems) == 0:
             raise ValueError("need at least one problem")
@@ -73,7 +81,18 @@ class ObstacleTables(NamedTuple):
         return cls(cx, cy, r2, link_obs, link_cnt)
 
     def of(self, i: int) -> ObstacleTables:
-        """The tables of problem ``i`` of stacked tables."""
+        """The tables of problem ``i`` of stacked tables.
+
+        Parameters
+        ----------
+        i : int
+            Index along the leading (problem) axis.
+
+        Returns
+        -------
+        ObstacleTables
+            Views ``cx[i]`` .. ``link_cnt[i]``, the shapes of one problem (padded width M).
+        """
         return ObstacleTables(*(a[i] for a in self))
 
 
@@ -111,7 +130,18 @@ class PackedPaths(NamedTuple):
         return cls(dense, offsets)
 
     def path(self, i: int) -> np.ndarray:
-        """Densified path ``i``."""
+        """Densified path ``i``.
+
+        Parameters
+        ----------
+        i : int
+            Path index, ``0 <= i < len(offsets) - 1``.
+
+        Returns
+        -------
+        numpy.ndarray
+            View ``dense[offsets[i]:offsets[i + 1]]``, (n_i, 4); (0, 4) for a None path.
+        """
         return self.dense[self.offsets[i] : self.offsets[i + 1]]
 
 
@@ -146,7 +176,19 @@ class TrialOutcomes(NamedTuple):
 
     @classmethod
     def empty(cls, n: int) -> TrialOutcomes:
-        """Outcome arrays of ``n`` trials (failed, 0 rounds, 0 checks, ratio 1)."""
+        """Outcome arrays of ``n`` trials (failed, 0 rounds, 0 checks, ratio 1).
+
+        Parameters
+        ----------
+        n : int
+            Number of trials (work items).
+
+        Returns
+        -------
+        TrialOutcomes
+            ``success`` and ``cap_hit`` bool, ``rounds`` and ``checks`` int64,
+            ``max_length_ratio`` float64, each (n,), for the kernel to fill.
+        """
         return cls(
             np.zeros(n, dtype=np.bool_),
             np.zeros(n, dtype=np.int64),

@@ -7,7 +7,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from primsel.motion.arm import sincos_np
+from primsel.motion.geometry import sincos_np
 from primsel.motion.planning import DEFAULT_RESOLUTION
 
 #: Default round budget. It fits the study's run-time limit and is about 10x below the rounds

@@ -17,14 +17,9 @@ from collections.abc import Sequence
 import numpy as np
 
 from primsel.motion.adaptation.params import DEFAULT_PARAMS, AdaptParams
-from primsel.motion.arm import (
-    DEFAULT_ARM,
-    N_LINKS,
-    Arm,
-    check_path_array,
-    obstacle_tables,
-    sincos_np,
-)
+from primsel.motion.arm import DEFAULT_ARM, Arm
+from primsel.motion.collision import check_path_array, obstacle_tables
+from primsel.motion.geometry import N_LINKS, sincos_np
 from primsel.motion.problems import Problem
 from primsel.motion.rng import normal_pair_np, seed_key, trial_key_np
 
@@ -37,7 +32,7 @@ def _steps(C: np.ndarray, resolution: float) -> np.ndarray:
 
 
 def densify_np(path: np.ndarray, resolution: float) -> np.ndarray:
-    """numpy twin of :func:`primsel.motion.arm.densify` (identical output).
+    """numpy twin of :func:`primsel.motion.collision.densify` (identical output).
 
     Parameters
     ----------
@@ -81,7 +76,7 @@ def collisions_np(q: np.ndarray, lengths: np.ndarray, tables) -> np.ndarray:
         Link lengths (4,).
     tables : tuple
         ``(cx, cy, r2, link_obs, link_cnt)`` of one problem
-        (:func:`primsel.motion.arm.obstacle_tables`).
+        (:func:`primsel.motion.collision.obstacle_tables`).
 
     Returns
     -------
@@ -274,6 +269,11 @@ def failure_rates_reference(
         Per-pair ``successes``, ``mean_rounds``, ``mean_checks``, ``cap_hits``,
         ``colliding``, ``endpoint_collisions``, totals (``trials``, ``seconds``,
         ``trials_per_s``) and the per-trial arrays ``trials_detail`` (for exact comparisons).
+
+    Raises
+    ------
+    ValueError
+        If the pair arrays differ in length.
     """
     prob = np.asarray(pair_problem_ids, dtype=np.int64).reshape(-1)
     prim = np.asarray(pair_primitive_ids, dtype=np.int64).reshape(-1)
