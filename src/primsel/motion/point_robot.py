@@ -40,14 +40,10 @@ from primsel.motion.point_adaptation import (
     segments_hit,
 )
 from primsel.motion.problems import (
+    DiscProblemDomain,
     Problem,
     draw_discs,
     feature_grid,
-    features,
-    pack_paths,
-    pack_problems,
-    unpack_paths,
-    unpack_problems,
 )
 from primsel.seeding import rng as keyed_rng
 
@@ -81,7 +77,7 @@ class DiscSettings:
 
 
 @dataclass(frozen=True)
-class PointDiscDomain:
+class PointDiscDomain(DiscProblemDomain):
     """The point robot among discs as a :class:`~primsel.motion.domain.MotionDomain`.
 
     Parameters
@@ -274,106 +270,6 @@ class PointDiscDomain:
         """The same grid as the arm's: ``grid`` x ``grid`` vertices over the box."""
         s = self._settings()
         return feature_grid(s.box, s.grid)
-
-    def features(self, problems: Sequence[Problem]) -> np.ndarray:
-        """Distances from the grid vertices to the nearest obstacle (0 inside).
-
-        Parameters
-        ----------
-        problems : sequence of Problem
-            The problems.
-
-        Returns
-        -------
-        numpy.ndarray
-            (n_problems, grid**2).
-        """
-        return features(list(problems), self.feature_grid())
-
-    def empty_problem(self) -> Problem:
-        """A problem without discs."""
-        return Problem(np.zeros((0, 2)), np.zeros(0))
-
-    def pack_problems(self, problems: Sequence[Problem]) -> dict[str, np.ndarray]:
-        """See :func:`primsel.motion.problems.pack_problems`.
-
-        Parameters
-        ----------
-        problems : sequence of Problem
-            The problems.
-
-        Returns
-        -------
-        dict of numpy.ndarray
-            ``centres``, ``radii``, ``counts``, ``n_rejected``.
-        """
-        return pack_problems(problems)
-
-    def unpack_problems(self, packed: Mapping[str, np.ndarray]) -> list[Problem]:
-        """Inverse of :meth:`pack_problems`.
-
-        Parameters
-        ----------
-        packed : mapping
-            ``centres``, ``radii``, ``counts`` and optionally ``n_rejected`` (other keys
-            are ignored).
-
-        Returns
-        -------
-        list of Problem
-            The problems.
-        """
-        return unpack_problems(
-            packed["centres"], packed["radii"], packed["counts"], packed.get("n_rejected")
-        )
-
-    def problem_summary(self, problems: Sequence[Problem]) -> dict:
-        """Obstacle and rejected-draw counts of a pool.
-
-        Parameters
-        ----------
-        problems : sequence of Problem
-            The pool.
-
-        Returns
-        -------
-        dict
-            ``n_obstacles``, ``n_rejected_draws``.
-        """
-        return {
-            "n_obstacles": int(sum(p.n_obstacles for p in problems)),
-            "n_rejected_draws": int(sum(p.n_rejected for p in problems)),
-        }
-
-    def pack_paths(self, paths: Sequence[np.ndarray | None]) -> dict[str, np.ndarray]:
-        """(m, 2) paths, see :func:`primsel.motion.problems.pack_paths`.
-
-        Parameters
-        ----------
-        paths : sequence of numpy.ndarray or None
-            The paths (None: unsolved).
-
-        Returns
-        -------
-        dict of numpy.ndarray
-            ``path_points``, ``path_offsets``.
-        """
-        return pack_paths(paths, dim=2)
-
-    def unpack_paths(self, path_points: np.ndarray, path_offsets: np.ndarray) -> list:
-        """See :func:`primsel.motion.problems.unpack_paths`.
-
-        Parameters
-        ----------
-        path_points, path_offsets : numpy.ndarray
-            The packed paths.
-
-        Returns
-        -------
-        list of numpy.ndarray or None
-            The paths (None for an empty one).
-        """
-        return unpack_paths(path_points, path_offsets)
 
     # -------------------------------------------------------------- adaptation
 
