@@ -82,6 +82,20 @@ SELECTORS: dict[str, SelectorEntry] = {
             False,
         ),
         SelectorEntry(
+            "constant",
+            "Constant (lowest mean training cost)",
+            "primsel.selection.cost_predictors",
+            "ConstantSelector",
+            False,
+        ),
+        SelectorEntry(
+            "cost_ridge",
+            "Ridge cost per primitive",
+            "primsel.selection.cost_predictors",
+            "RidgeCostSelector",
+            False,
+        ),
+        SelectorEntry(
             "lightning",
             "Lightning-style (random candidates)",
             "primsel.extensions.collision_count",

@@ -1,4 +1,4 @@
-"""Baselines: random selection and the Euclidean metric."""
+"""The paper's simplest rows: random selection and the Euclidean metric."""
 
 from __future__ import annotations
 
