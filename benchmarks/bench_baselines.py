@@ -1,4 +1,4 @@
-"""Fit and per-query selection time of the issue-4 baselines (NCA, full scan, Lightning).
+"""Fit and per-query selection time of the baselines beside Table III (NCA, full scan, Lightning).
 
 Shapes (generated here, independent of the workflow):
 

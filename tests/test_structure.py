@@ -68,7 +68,7 @@ def test_no_tracker_numbers_in_the_project_words():
         text=True,
         check=True,
     ).stdout.split()
-    pattern = re.compile(r"\bissues? #?\d", re.IGNORECASE)
+    pattern = re.compile(r"\bissues?[-_ ]?#?\d", re.IGNORECASE)
     hits = []
     for name in files:
         path = REPO / name
