@@ -9,7 +9,7 @@ from __future__ import annotations
 import pandas as pd
 
 from primsel.extensions.scaling import crossover_size, linear_time_model, size_reaching
-from primsel.report.tables import LEARNER_LABELS, markdown_table
+from primsel.report.tables import LEARNER_LABELS, markdown_table, method_label
 
 
 def baselines_markdown(table: pd.DataFrame, seconds: dict[str, float]) -> str:
@@ -93,13 +93,14 @@ def topk_markdown(df: pd.DataFrame, learners, k_max: int, plan_s: float) -> str:
     )
 
 
-SCALING_LABELS = {**LEARNER_LABELS, "fullscan": "Full scan (fewest invalid states) *"}
+def _label(name: str) -> str:
+    """A method's label, starred when it is not from the paper."""
+    return method_label(name, " *")
 
 
 def _size_cells(df: pd.DataFrame, methods, sizes, column: str, fmt) -> list[list[str]]:
     return [
-        [SCALING_LABELS.get(m, m)]
-        + [fmt(df[(df.method == m) & (df["size"] == s)][column].iloc[0]) for s in sizes]
+        [_label(m)] + [fmt(df[(df.method == m) & (df["size"] == s)][column].iloc[0]) for s in sizes]
         for m in methods
     ]
 
@@ -137,7 +138,7 @@ def scaling_crossovers(
     lines = [
         "Fitted time per query = a + b x size (median single queries): "
         + "; ".join(
-            f"{SCALING_LABELS.get(m, m)} b = {fits[m]['per_primitive_s'] * 1e6:.2f} µs/primitive"
+            f"{method_label(m, ' *')} b = {fits[m]['per_primitive_s'] * 1e6:.2f} µs/primitive"
             for m in methods
         )
         + "."
@@ -151,7 +152,7 @@ def scaling_crossovers(
         parts = []
         if fastest:
             at = crossover_size(fits[m], fits[fastest])
-            parts.append(f"slower than {SCALING_LABELS[fastest]} from {at:.0f}")
+            parts.append(f"slower than {method_label(fastest, ' *')} from {at:.0f}")
         if "fullscan" in fits:
             at = crossover_size(fits[m], fits["fullscan"])
             parts.append(f"slower than the full scan from {at:.0f}")
@@ -162,7 +163,9 @@ def scaling_crossovers(
             f"{size_reaching(fits[m], nominal_adapt_s):.0f}"
         )
         lines.append(
-            f"- {SCALING_LABELS[m]} (local, k d^2 per query): " + "; ".join(parts) + " primitives."
+            f"- {method_label(m, ' *')} (local, k d^2 per query): "
+            + "; ".join(parts)
+            + " primitives."
         )
     return fits, lines
 

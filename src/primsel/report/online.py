@@ -13,31 +13,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from primsel.report.plots import plt, save_figure
-from primsel.report.tables import LEARNER_LABELS, markdown_table
-
-#: Display names of the methods of the online tables that are not learners.
-METHOD_LABELS = {
-    "lightning": "Lightning-style (not a learner)",
-    "fullscan": "Full scan (not a learner)",
-    "prmstar": "PRM* from scratch",
-    "rrtconnect": "RRTConnect from scratch",
-}
-
-
-def method_label(name: str) -> str:
-    """Display name of an online method.
-
-    Parameters
-    ----------
-    name : str
-        A learner's name, or a key of :data:`METHOD_LABELS`.
-
-    Returns
-    -------
-    str
-        The learner's paper name, else the ``METHOD_LABELS`` entry, else ``name``.
-    """
-    return LEARNER_LABELS.get(name, METHOD_LABELS.get(name, name))
+from primsel.report.tables import markdown_table, method_label
 
 
 def _fmt_s(t: float) -> str:
@@ -361,9 +337,7 @@ def plot_online_times(
 
 
 __all__ = [
-    "METHOD_LABELS",
     "OUTCOMES",
-    "method_label",
     "online_markdown",
     "outcomes",
     "plot_online_times",

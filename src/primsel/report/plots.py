@@ -13,7 +13,7 @@ import pandas as pd  # noqa: E402
 from matplotlib.colors import ListedColormap  # noqa: E402
 
 from primsel.io import atomic_path  # noqa: E402
-from primsel.report.tables import DATASET_LABELS, LEARNER_LABELS  # noqa: E402
+from primsel.report.tables import DATASET_LABELS, LEARNER_LABELS, method_label  # noqa: E402
 
 
 def save_figure(fig, png_path, pdf_path=None) -> None:
@@ -226,9 +226,7 @@ def plot_library_scaling(losses: pd.DataFrame, times: pd.DataFrame, png, pdf=Non
         kw = {
             "marker": "o",
             "color": plt.get_cmap("tab10")(i % 10),
-            "label": {**LEARNER_LABELS, "fullscan": "Full scan (not a learner)"}.get(
-                method, method
-            ),
+            "label": method_label(method, " (not a learner)"),
             "linestyle": "--" if method == "fullscan" else "-",
         }
         sub = losses[losses["method"] == method].sort_values("size")

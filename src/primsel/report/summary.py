@@ -15,14 +15,15 @@ import pandas as pd
 
 from primsel.report.tables import (
     DATASET_LABELS,
+    PLANNER_LABELS,
     compare_with_paper,
     markdown_table,
+    method_label,
     table_title,
 )
 from primsel.selection.registry import label
 
 #: Display names of the from-scratch planners of the online pipeline.
-PLANNER_LABELS = {"prmstar": "PRM* from scratch", "rrtconnect": "RRTConnect from scratch"}
 
 
 @dataclass
@@ -387,7 +388,7 @@ def _online_rows(df: pd.DataFrame) -> list[list[str]]:
 
     return [
         [
-            PLANNER_LABELS.get(r.method, label(r.method)),
+            method_label(r.method),
             _num(r.success_rate, 2),
             "-" if r.method in PLANNER_LABELS else _num(r.fallback_rate, 2),
             _seconds(r.mean_s),
@@ -494,4 +495,4 @@ def summary_markdown(run: RunTables) -> str:
     )
 
 
-__all__ = ["PLANNER_LABELS", "RunTables", "Sweep", "SyntheticTable", "summary_markdown"]
+__all__ = ["RunTables", "Sweep", "SyntheticTable", "summary_markdown"]

@@ -5,10 +5,37 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from primsel.selection.registry import LABELS, PAPER_LEARNERS
+from primsel.selection.registry import LABELS, PAPER_LEARNERS, SELECTORS
 
 #: Row order and labels of the paper's tables.
 LEARNER_LABELS = {name: LABELS[name] for name in PAPER_LEARNERS}
+
+#: The planners that tables show beside the selectors (planning from scratch).
+PLANNER_LABELS = {"prmstar": "PRM* from scratch", "rrtconnect": "RRTConnect from scratch"}
+
+
+def method_label(name: str, mark: str = "") -> str:
+    """Table label of any method: a selector (from the registry) or a planner.
+
+    Parameters
+    ----------
+    name : str
+        A selector's registry name or a key of :data:`PLANNER_LABELS`.
+    mark : str
+        Appended to the label of a selector that is not from the paper (e.g. ``" *"``).
+
+    Returns
+    -------
+    str
+        The label; ``name`` itself for anything unknown.
+    """
+    if name in PLANNER_LABELS:
+        return PLANNER_LABELS[name]
+    entry = SELECTORS.get(name)
+    if entry is None:
+        return name
+    return entry.label + ("" if entry.in_paper else mark)
+
 
 TABLE_TITLES = {
     "table1_synthetic": "Table I: synthetic datasets",
