@@ -182,3 +182,12 @@ def test_validation(straight_path, blocking_problem):
         adapt_once(np.zeros((3, 2)), blocking_problem)
     with pytest.raises(ValueError, match="length_cap"):
         AdaptParams(length_cap=0.5)
+
+
+def test_no_pairs_give_empty_rates(tiny_library):
+    """An empty shard (no pairs) is a valid input: empty arrays, no trials."""
+    paths, problems = tiny_library
+    rates, stats = failure_rates(paths, problems, [], [], n_trials=5)
+    assert rates.shape == (0,)
+    assert stats["n_pairs"] == 0 and stats["trials"] == 0 and stats["checks"] == 0
+    assert stats["mean_checks"].shape == (0,)

@@ -100,7 +100,7 @@ def failure_rates(
     Raises
     ------
     ValueError
-        If ``n_trials < 1``, there are no pairs, the pair arrays differ in length or do not
+        If ``n_trials < 1``, the pair arrays differ in length or do not
         index ``problems`` and ``paths``, a pair uses a None path, or a used path is invalid.
     TypeError
         If ``params`` is not an :class:`AdaptParams` or a used problem is not a Problem.

@@ -40,7 +40,7 @@ class ObstacleTables(NamedTuple):
         Parameters
         ----------
         problems : sequence of Problem
-            At least one problem.
+            The problems (none gives empty tables, for an empty set of pairs).
         lengths : numpy.ndarray
             Link lengths (4,), which decide the obstacles each link can reach.
 
@@ -51,14 +51,10 @@ class ObstacleTables(NamedTuple):
 
         Raises
         ------
-        ValueError
-            If ``problems`` is empty.
         TypeError
             If an element is not a :class:`~primsel.motion.problems.Problem`.
         """
-        if len(problems) == 0:
-            raise ValueError("need at least one problem")
-        m = max(1, max(p.n_obstacles for p in problems))
+        m = max(1, max((p.n_obstacles for p in problems), default=0))
         n = len(problems)
         cx = np.zeros((n, m))
         cy = np.zeros((n, m))
