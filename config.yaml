@@ -21,6 +21,22 @@ learners:
   - lmnn_global
   - lmnn_local
 
+# Selectors that predict the adaptation cost instead of learning a metric (not from the
+# paper; primsel.selection.cost_predictors), fitted on the same data beside the learners and
+# shown apart in every table: constant (the lowest mean training cost, for every problem),
+# cost_ridge (ridge regression per primitive), cost_boosted (boosted trees per primitive),
+# cost_pairwise (one boosted model over (problem, primitive) pairs). [] leaves them out.
+predictors: [constant, cost_ridge, cost_boosted, cost_pairwise]
+
+# Selection time per single query, measured after every fit (beside the losses): the first
+# `queries` test problems, each the fastest of `repeats` calls.
+selection_timing: {queries: 50, repeats: 3}
+
+# Intervals on every comparison (not from the paper): the motion tables carry a paired
+# bootstrap over test problems at this level, seeded; the synthetic tables a paired
+# Student-t interval over seeds at the same level.
+intervals: {level: 0.9, n_resamples: 2000, seed: 0}
+
 # Hyper-parameters per learner (constructor arguments of primsel.selection.*).
 learner_params:
   random:
@@ -52,6 +68,26 @@ learner_params:
     lr: 0.1
     max_iter: 200
     tol: 1.0e-5
+  # the predictors (not from the paper)
+  constant: {}
+  cost_ridge:
+    alphas: [0.001, 0.01, 0.1, 1.0, 10.0, 100.0, 1000.0]   # penalties RidgeCV chooses from
+    min_edges: 5            # fewer training edges: predict the primitive's mean cost
+  cost_boosted:             # scikit-learn HistGradientBoostingRegressor per primitive
+    max_iter: 100
+    learning_rate: 0.1
+    max_leaf_nodes: 31
+    min_samples_leaf: 20
+    l2_regularization: 0.0
+    min_edges: 5
+    random_state: 0
+  cost_pairwise:            # one HistGradientBoostingRegressor over (x, p, |x - p|)
+    max_iter: 100
+    learning_rate: 0.1
+    max_leaf_nodes: 31
+    min_samples_leaf: 20
+    l2_regularization: 0.0
+    random_state: 0
 
 # Synthetic study (paper V.A, Tables I and II).
 synthetic:

@@ -166,14 +166,24 @@ def test_the_schema_learner_names_are_the_registry_paper_learners_in_order():
 def test_config_checks_take_the_learner_names_from_the_registry():
     with pytest.raises(ConfigError) as err:
         check_learner_params({"zzz": {}})
-    assert str(err.value).split("allowed: ")[1].split(", ") == list(registry.PAPER_LEARNERS)
-    outside = [n for n in registry.SELECTORS if n not in registry.PAPER_LEARNERS]
-    assert outside  # nca_global and the collision-count selectors are not paper learners
+    fitted = [*registry.PAPER_LEARNERS, *registry.PREDICTORS]
+    assert str(err.value).split("allowed: ")[1].split(", ") == fitted
+    outside = [n for n in registry.SELECTORS if n not in fitted]
+    assert outside  # nca_global and the collision-count selectors are fitted elsewhere
     for name in outside:
         with pytest.raises(ConfigError, match=rf"^learner_params\.{name}: unknown learner"):
             check_learner_params({name: {}})
-    for name in registry.PAPER_LEARNERS:
+    for name in fitted:
         check_learner_params({name: {}})
+
+
+def test_the_schema_predictor_names_are_the_registry_predictors():
+    assert SCHEMA["$defs"]["predictor_name"]["enum"] == list(registry.PREDICTORS)
+    assert SCHEMA["$defs"]["selector_name"]["enum"] == [
+        *registry.PAPER_LEARNERS,
+        *registry.PREDICTORS,
+    ]
+    assert SCHEMA["properties"]["predictors"]["default"] == list(registry.PREDICTORS)
 
 
 def test_the_table_labels_are_the_registry_labels():

@@ -13,7 +13,7 @@ import inspect
 import re
 
 from primsel.motion.domain import ADAPT_KEYS, DEFAULT_DOMAIN
-from primsel.selection.registry import PAPER_LEARNERS, selector_class
+from primsel.selection.registry import PAPER_LEARNERS, PREDICTORS, selector_class
 
 
 class ConfigError(ValueError):
@@ -149,11 +149,12 @@ def check_learner_params(learner_params: dict) -> None:
     Parameters
     ----------
     learner_params : dict
-        ``learner_params`` of the config: paper learner name -> constructor parameters.
+        ``learner_params`` of the config: learner or predictor name -> constructor parameters.
     """
+    allowed = (*PAPER_LEARNERS, *PREDICTORS)
     for name, params in learner_params.items():
-        if name not in PAPER_LEARNERS:
-            raise ConfigError(unknown(f"learner_params.{name}", PAPER_LEARNERS, "learner"))
+        if name not in allowed:
+            raise ConfigError(unknown(f"learner_params.{name}", allowed, "learner"))
         check_selector_params(f"learner_params.{name}", name, params)
 
 

@@ -26,9 +26,9 @@ import inspect
 import logging
 from collections.abc import Iterable
 
-from primsel.selection import LEARNERS, make_learner
 from primsel.selection.evaluation import evaluate
 from primsel.selection.nearfar import near_far_split
+from primsel.selection.registry import make_selector, selector_class
 from primsel.synthetic.datasets import SyntheticSpec, make_synthetic
 
 log = logging.getLogger(__name__)
@@ -55,7 +55,7 @@ def takes(learner: str, param: str) -> bool:
     -------
     bool
     """
-    return param in inspect.signature(LEARNERS[learner].__init__).parameters
+    return param in inspect.signature(selector_class(learner).__init__).parameters
 
 
 def cell_setup(
@@ -160,7 +160,7 @@ def evaluate_cell(
     for seed, data in datasets:
         split = near_far_split(data["train_cost"], eps)
         for name, params in learner_params.items():
-            sel = make_learner(name, **params).fit(
+            sel = make_selector(name, **params).fit(
                 data["primitives"], data["train_X"], data["train_cost"], split=split
             )
             res = evaluate(

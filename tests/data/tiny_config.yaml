@@ -1,16 +1,20 @@
 # A tiny study for the workflow tests: every rule runs, in seconds.
 near_far:
   eps: 0.1
-learners: [random, euclidean, direct_global, covariance_local, kissme_global, kissme_local, lmnn_global, lmnn_local]
+# six of the paper's eight learners: the trivial ones, a global and two local learned metrics,
+# and both LMNN forms (the unit tests cover covariance_local and kissme_global)
+learners: [random, euclidean, direct_global, kissme_local, lmnn_global, lmnn_local]
+# the predictors beside the learners: the constant choice and one regression (the others
+# run the same code paths; the unit tests cover them and the default config runs them)
+predictors: [constant, cost_pairwise]
 learner_params:
   random: {random_state: 0}
   euclidean: {}
-  covariance_local: {reg: 0.1}
-  kissme_global: {reg: 0.1}
   kissme_local: {reg: 0.1}
   lmnn_global: {mu: 0.5, margin: 1.0, max_iter: 20}
   lmnn_local: {mu: 0.5, margin: 1.0, max_iter: 20}
   direct_global: {margin: 1.0, max_iter: 20}
+  cost_pairwise: {max_iter: 20}
 synthetic:
   seeds: [0, 1]
   n_primitives: 4
@@ -61,5 +65,5 @@ motion:
     fullscan: {}
   timing_repeats: 1
   topk_max: 3
-  scaling: {sizes: [3, 5, 7]}
+  scaling: {sizes: [5, 7]}
   online: {n_problems: 9, plan_time_s: 0.2, rrtconnect_cap_s: 2.0, baselines: [lightning, fullscan]}

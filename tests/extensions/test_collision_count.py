@@ -161,7 +161,8 @@ def test_collision_count_validates_inputs(two_paths, arm):
 
 def test_registry_names():
     extra = {n for n, e in SELECTORS.items() if not e.in_paper}
-    assert extra == {"nca_global", "constant", "cost_ridge", "lightning", "fullscan"}
+    predictors = {"constant", "cost_ridge", "cost_boosted", "cost_pairwise"}
+    assert extra == {"nca_global", *predictors, "lightning", "fullscan"}
     assert not extra & set(LEARNERS)
     assert make_selector("lightning").n_candidates == 10
     assert make_selector("fullscan").n_candidates is None

@@ -409,7 +409,7 @@ def test_online_markdown_and_figure(tmp_path):
     table = [line for line in md.splitlines() if line.startswith("| learned |")]
     assert len(table) == 3  # all problems, PRM*-solved, formula
     assert "| 0.50 | 0.550 s | 1.82x |" in table[2]
-    assert "| PRM* from scratch | 0.75 | - | 1.000 s |" in md
+    assert "| PRM* from scratch | 0.75 | - | - | - | - | 1.000 s |" in md
     # the workflow renders from the rows written to and read back from online_summary.csv
     csv = tmp_path / "online_summary.csv"
     write_csv(csv, pd.DataFrame(rows))
@@ -425,3 +425,19 @@ def test_online_markdown_and_figure(tmp_path):
     plot_online_times(runs, png, pdf, marks={"nominal 0.1 s": 0.1})
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and pdf.stat().st_size > 0
     assert b"CreationDate" not in pdf.read_bytes()
+
+
+def test_online_summary_compares_fallback_rates_with_euclidean_and_constant_paired():
+    runs = _fake_runs()
+    learned = runs["learned"]
+    # Euclidean falls back on every problem; the constant choice on the same two as 'learned'
+    runs["euclidean"] = learned | {"fallback_ran": np.ones(4, dtype=bool)}
+    runs["constant"] = dict(learned)
+    rows = online_summary(runs, nominal_adapt_s=0.1, nominal_plan_s=1.0, n_boot=200)
+    every = {r["method"]: r for r in rows if r["problems"] == "all"}
+    # fallback indicators: learned 0,0,1,1 against Euclidean 1,1,1,1: difference -0.5
+    assert every["learned"]["fallback_diff_vs_euclidean"] == -0.5
+    assert every["learned"]["fallback_diff_vs_constant"] == 0.0
+    assert not every["learned"]["fallback_beats_constant"]
+    assert every["learned"]["fallback_diff_vs_euclidean_hi"] <= 0.0
+    assert np.isnan(every["prmstar"]["fallback_diff_vs_euclidean"])  # planners: none

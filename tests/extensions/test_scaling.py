@@ -8,10 +8,10 @@ import pytest
 from primsel.extensions.scaling import (
     crossover_size,
     linear_time_model,
-    selection_time_per_query,
     size_reaching,
 )
 from primsel.selection import EuclideanSelector
+from primsel.selection.evaluation import selection_time_per_query
 
 
 def test_selection_time_per_query(rng):

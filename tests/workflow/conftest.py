@@ -6,7 +6,7 @@ import json
 import pytest
 import yaml
 
-from workflow.utils import REPO, make_workdir, package_copy, run_snakemake
+from workflow.utils import REPO, make_workdir, package_copy, run_snakemake, small_config
 
 TINY = yaml.safe_load((REPO / "tests" / "data" / "tiny_config.yaml").read_text())
 
@@ -24,3 +24,18 @@ def built(tmp_path_factory):
     (work / ".env.json").write_text(json.dumps(env))
     run_snakemake(work)
     return work
+
+
+@pytest.fixture(scope="session")
+def small_reference(tmp_path_factory):
+    """The small study (``small_config``), built once by a plain local run: the reference
+    the cluster and the kill/resume tests compare against.
+
+    Returns the work folder and the environment its jobs ran in (a private package copy,
+    which the tests give their own runs, so all compared runs import the same code).
+    """
+    env = package_copy(tmp_path_factory.mktemp("small_pkg"))
+    work = make_workdir(tmp_path_factory.mktemp("small"), small_config(copy.deepcopy(TINY)))
+    (work / ".env.json").write_text(json.dumps(env))
+    run_snakemake(work)
+    return work, env

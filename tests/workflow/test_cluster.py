@@ -13,7 +13,6 @@ import json
 import re
 import shlex
 import time
-from concurrent.futures import ThreadPoolExecutor
 
 import pytest
 import yaml
@@ -22,14 +21,14 @@ from workflow.utils import (
     REPO,
     compare_outputs,
     make_workdir,
-    package_copy,
     planned_jobs,
     result_files,
     run_snakemake,
     small_config,
 )
 
-pytestmark = pytest.mark.workflow
+# the small reference run is built once, by the worker that runs both of its users
+pytestmark = [pytest.mark.workflow, pytest.mark.xdist_group("small_build")]
 
 TINY = yaml.safe_load((REPO / "tests" / "data" / "tiny_config.yaml").read_text())
 CLUSTER = REPO / "tests" / "workflow" / "cluster"
@@ -53,26 +52,20 @@ def cluster_args(state) -> list[str]:
     ]
 
 
-def test_cluster_run_equals_the_local_run(tmp_path):
+def test_cluster_run_equals_the_local_run(small_reference, tmp_path):
+    local, env = small_reference  # the local run of the same config
     cfg = small_config(TINY)
     # Both runs import one private copy of the package, so a concurrent edit of src/ cannot
     # make them differ; the cluster jobs get it through the environment, as on SLURM.
-    env = package_copy(_mkdir(tmp_path / "pkg"))
-    local = make_workdir(_mkdir(tmp_path / "local"), copy.deepcopy(cfg))
     cluster = make_workdir(_mkdir(tmp_path / "cluster"), copy.deepcopy(cfg))
-    for work in (local, cluster):  # run_snakemake and planned_jobs use it for every call
-        (work / ".env.json").write_text(json.dumps(env))
+    (cluster / ".env.json").write_text(json.dumps(env))  # run_snakemake uses it every call
     n_jobs = len(planned_jobs(cluster))
     assert n_jobs > 20
 
-    # The two runs are independent: run them side by side.
     state = cluster / ".cluster"
     t0 = time.monotonic()
-    with ThreadPoolExecutor(2) as pool:
-        reference = pool.submit(run_snakemake, local)
-        proc = run_snakemake(cluster, *cluster_args(state))
-        reference.result()
-    print(f"local and cluster-generic runs: {time.monotonic() - t0:.0f} s, {n_jobs} jobs")
+    proc = run_snakemake(cluster, *cluster_args(state))
+    print(f"cluster-generic run: {time.monotonic() - t0:.0f} s, {n_jobs} jobs")
 
     # Every job but the local ones (the target rule `all`) went through the submit script,
     # each in its own process that exited 0.

@@ -83,7 +83,7 @@ def test_costs_are_failure_rates_and_the_table_has_every_learner(point_study):
     assert colliding.any()  # some primitives had to be adapted
     assert np.all(test_cost[~colliding] == 0)  # a free primitive needs no adaptation
     table = pd.read_csv(work / "results" / "tables" / "table3_motion.csv")
-    assert sorted(table["learner"]) == sorted(cfg["learners"])
+    assert sorted(table["learner"]) == sorted([*cfg["learners"], *cfg["predictors"]])
     assert table["test_loss_mean"].between(0, 1).all()
     summary = json.loads(
         (work / "results" / "motion" / "seed0" / "problems_summary.json").read_text()
@@ -102,7 +102,7 @@ def test_the_arm_only_parts_are_left_out_and_the_run_says_so(point_study):
     assert "motion.domain point_disc: the parts that need motion.domain planar_arm" in log
     assert (res / "summary.md").stat().st_size > 1000
     assert not (res / "motion" / "adaptation_report.md").exists()
-    learners = cfg["learners"]
+    learners = [*cfg["learners"], *cfg["predictors"]]
     baselines = pd.read_csv(res / "tables" / "table3_baselines.csv")
     assert list(baselines["method"]) == [*learners, "nca_global"]
     assert (res / "tables" / "table3_baselines.md").exists()
@@ -122,7 +122,7 @@ def test_the_arm_only_parts_are_left_out_and_the_run_says_so(point_study):
 def test_the_online_runs_adapt_or_fall_back_on_every_problem(point_study):
     work, cfg, _ = point_study
     data = load(work / "results" / "motion" / "seed0" / "data.npz")
-    for name in cfg["learners"]:
+    for name in [*cfg["learners"], *cfg["predictors"]]:
         run = load(work / "results" / "motion" / "online" / f"{name}_online.npz")
         np.testing.assert_array_equal(run["problem_id"], np.arange(4))
         np.testing.assert_array_equal(run["fallback_ran"], ~run["adapt_success"])

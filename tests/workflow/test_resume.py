@@ -23,13 +23,12 @@ from workflow.utils import (
     SNAKEMAKE,
     compare_outputs,
     make_workdir,
-    package_copy,
     result_files,
     run_snakemake,
     small_config,
 )
 
-pytestmark = pytest.mark.workflow
+pytestmark = [pytest.mark.workflow, pytest.mark.xdist_group("small_build")]
 
 TINY = yaml.safe_load((REPO / "tests" / "data" / "tiny_config.yaml").read_text())
 # Outputs of the heavy motion jobs (PRM* planning and adaptation-cost shards).
@@ -78,15 +77,13 @@ def snapshot(work: Path) -> dict[str, tuple[int, int]]:
     return out
 
 
-def test_killed_run_resumes_to_the_uninterrupted_outputs(tmp_path):
+def test_killed_run_resumes_to_the_uninterrupted_outputs(small_reference, tmp_path):
+    ref, env = small_reference  # the uninterrupted run of the same config
     cfg = small_config(TINY)
     # One private copy of the package for all runs: a concurrent edit of src/ can neither
     # rerun jobs nor change outputs between the runs compared here.
-    env = package_copy(_mkdir(tmp_path / "pkg"))
-    ref = make_workdir(_mkdir(tmp_path / "ref"), copy.deepcopy(cfg))
     work = make_workdir(_mkdir(tmp_path / "killed"), copy.deepcopy(cfg))
-    for w in (ref, work):
-        (w / ".env.json").write_text(json.dumps(env))
+    (work / ".env.json").write_text(json.dumps(env))
 
     # 1. Start the run in its own process group and kill the whole group while a heavy job
     #    runs (its outputs are marked incomplete from the job's start to its end).
@@ -130,8 +127,7 @@ def test_killed_run_resumes_to_the_uninterrupted_outputs(tmp_path):
         time.sleep(0.1)
     assert proc.returncode == -signal.SIGKILL
 
-    # 2. The state the kill left. The reference run goes now, so every check can use it.
-    run_snakemake(ref)
+    # 2. The state the kill left.
     incomplete = incomplete_outputs(work)
     after_kill = snapshot(work)
     assert set(snapshot(ref)) - set(after_kill), "the killed run had finished"

@@ -8,13 +8,21 @@ import pandas as pd
 import pytest
 import yaml
 
-from primsel.selection.registry import LABELS
+from primsel.selection.registry import LABELS, SELECTORS
 from workflow.utils import REPO
 
 # The tiny build is shared with test_workflow.py on one xdist worker.
 pytestmark = [pytest.mark.workflow, pytest.mark.xdist_group("tiny_build")]
 
 TINY = yaml.safe_load((REPO / "tests" / "data" / "tiny_config.yaml").read_text())
+FITTED = [*TINY["learners"], *TINY["predictors"]]
+
+
+def row_label(name: str) -> str:
+    """How the summary names a method: its label, starred when not from the paper."""
+    return LABELS[name] + ("" if SELECTORS[name].in_paper else " *")
+
+
 PAPER = pd.read_csv(REPO / "workflow" / "resources" / "paper_results.csv", dtype=str)
 
 
@@ -61,7 +69,7 @@ def test_table1_cells_are_seed_means_of_the_evaluations_beside_the_paper(built, 
     datasets = TINY["synthetic"]["tables"]["table1_synthetic"]
     assert rows["Learner"] == ["Basic", "Noisy"] and datasets == ["basic", "noisy"]
     seeds = TINY["synthetic"]["seeds"]
-    for learner in TINY["learners"]:
+    for learner in FITTED:
         for col, dataset in enumerate(datasets):
             losses = [
                 read_eval(
@@ -69,9 +77,12 @@ def test_table1_cells_are_seed_means_of_the_evaluations_beside_the_paper(built, 
                 )["test_loss"]
                 for s in seeds
             ]
-            cell = rows[LABELS[learner]][col]
+            cell = rows[row_label(learner)][col]
             assert cell.startswith(f"{np.mean(losses):.3f} ± {np.std(losses, ddof=1):.3f}"), cell
             ref = paper("table1", learner, dataset, "test_loss")
+            if not SELECTORS[learner].in_paper:
+                assert ref is None and "(" not in cell
+                continue
             assert ref is not None  # the tiny Table I columns are the paper's Basic and Noisy
             assert cell.endswith(f"({ref})"), cell
 
@@ -87,24 +98,36 @@ def test_table2_column_without_a_paper_value_has_none(summary):
 
 def test_table3_losses_are_the_learners_evaluations(built, summary):
     rows = first_table(summary, "### Table III")
-    assert rows["Learner"] == ["train loss", "test loss", "paper train", "paper test"]
-    for learner in TINY["learners"]:
+    assert rows["Learner"] == [
+        "train loss",
+        "test loss",
+        "test loss [90 % interval]",
+        "beats Euclidean",
+        "beats constant",
+        "paper train",
+        "paper test",
+    ]
+    for learner in FITTED:
         evals = [
             read_eval(built / "results" / "motion" / f"seed{s}" / learner / "eval.json")
             for s in TINY["motion"]["seeds"]
         ]
-        train, test, paper_train, paper_test = rows[LABELS[learner]]
+        train, test, interval, _, _, paper_train, paper_test = rows[row_label(learner)]
         assert train == f"{np.mean([e['train_loss'] for e in evals]):.3f}"
         assert test == f"{np.mean([e['test_loss'] for e in evals]):.3f}"
-        assert paper_train == paper("table3", learner, "motion", "train_loss")
-        assert paper_test == paper("table3", learner, "motion", "test_loss")
+        assert interval.startswith(f"{test} [")
+        if SELECTORS[learner].in_paper:
+            assert paper_train == paper("table3", learner, "motion", "train_loss")
+            assert paper_test == paper("table3", learner, "motion", "test_loss")
+        else:
+            assert paper_train == paper_test == "n/a"
 
 
 def test_top1_failure_rate_is_the_cost_of_the_selected_primitive(built, summary):
     rows = first_table(summary, "### Top-k")
-    for learner in TINY["learners"]:
+    for learner in FITTED:
         ev = read_eval(built / "results" / "motion" / "seed0" / learner / "eval.json")
-        assert rows[LABELS[learner]][0].startswith(f"{ev['test_selected_cost']:.3f} ("), learner
+        assert rows[row_label(learner)][0].startswith(f"{ev['test_selected_cost']:.3f} ("), learner
 
 
 def test_library_statement_counts_the_primitives_of_the_data(built, summary):
@@ -119,7 +142,7 @@ def test_library_size_losses_are_the_evaluations_of_each_size(built, summary):
     rows = first_table(summary, "## Library-size scaling")
     sizes = TINY["motion"]["scaling"]["sizes"]
     assert rows["Method"] == [str(s) for s in sizes]
-    for learner in TINY["learners"]:
+    for learner in FITTED:
         for col, size in enumerate(sizes):
             ev = read_eval(
                 built
@@ -130,17 +153,17 @@ def test_library_size_losses_are_the_evaluations_of_each_size(built, summary):
                 / learner
                 / "eval.json"
             )
-            assert rows[LABELS[learner]][col] == f"{ev['test_loss']:.3f}"
+            assert rows[row_label(learner)][col] == f"{ev['test_loss']:.3f}"
 
 
 def test_online_rates_are_those_of_the_runs(built, summary):
     rows = first_table(summary, "## The measured online pipeline")
     runs = pd.read_csv(built / "results" / "tables" / "online.csv")
-    selectors = [*TINY["learners"], *TINY["motion"]["online"]["baselines"]]
+    selectors = [*FITTED, *TINY["motion"]["online"]["baselines"]]
     for method in selectors:
         r = runs[runs["method"] == method]
         assert len(r) == TINY["motion"]["online"]["n_problems"]
-        success, fallback = rows[LABELS[method]][:2]
+        success, fallback = rows[row_label(method)][:2]
         assert success == f"{r['success'].mean():.2f}"
         assert fallback == f"{r['fallback_ran'].mean():.2f}"
     assert rows["PRM* from scratch"][1] == "-"  # a planner has no fallback
@@ -155,7 +178,7 @@ def test_sweep_cells_are_means_over_seeds_of_the_cell_evaluations(built, summary
             losses = cell.loc[cell["learner"] == learner, "test_loss"].to_numpy()
             assert len(losses) == len(TINY["synthetic"]["seeds"])
             expected = f"{losses.mean():.3f} ± {losses.std(ddof=1):.3f}"
-            assert rows[LABELS[learner]][col] == expected
+            assert rows[row_label(learner)][col] == expected
 
 
 def test_every_linked_file_exists_and_no_tracker_words(built, summary):

@@ -23,6 +23,8 @@ from workflow.utils import (
 pytestmark = [pytest.mark.workflow, pytest.mark.xdist_group("tiny_build")]
 
 TINY = yaml.safe_load((REPO / "tests" / "data" / "tiny_config.yaml").read_text())
+# every selector the learner rules fit: the paper's learners, then the predictors
+FITTED = [*TINY["learners"], *TINY["predictors"]]
 
 
 # The fixture `built` (the tiny study, built once per session) is in conftest.py.
@@ -62,13 +64,13 @@ def test_every_target_is_built_with_the_documented_layout(built):
         assert z["train_X"].shape == (60, 5) and z["test_cost"].shape == (30, 4)
     with np.load(res / "synthetic" / "edges20" / "seed0" / "data.npz") as z:
         assert np.isnan(z["train_cost"]).sum() == 60 * 4 - 48
-    for learner in TINY["learners"]:
+    for learner in FITTED:
         ev = json.loads((res / "synthetic" / "basic" / "seed0" / learner / "eval.json").read_text())
         for key in ("train_loss", "test_loss", "test_accuracy", "fit_seconds"):
             assert np.isfinite(ev[key])
         assert ev["learner"] == learner and ev["seed"] == 0
     table = pd.read_csv(res / "tables" / "table1_synthetic.csv")
-    assert set(table["learner"]) == set(TINY["learners"])
+    assert set(table["learner"]) == set(FITTED)
     assert set(table["dataset"]) == {"basic", "noisy"}
     assert (table["n_seeds"] == 2).all()
     for col in ("learner", "dataset", "test_loss_mean", "test_loss_std", "n_seeds"):
@@ -279,7 +281,7 @@ def test_motion_outputs_have_the_documented_layout(built):
         assert z["primitive_path_offsets"].shape == (k + 1,)
         assert np.all(z["primitives"] >= 0)
     table = pd.read_csv(res / "tables" / "table3_motion.csv")
-    assert set(table["learner"]) == set(TINY["learners"])
+    assert set(table["learner"]) == set(FITTED)
     for row in table.itertuples():
         ev = json.loads((res / "motion" / "seed0" / row.learner / "eval.json").read_text())
         assert row.test_loss_mean == pytest.approx(ev["test_loss"], rel=1e-5, abs=1e-9)
@@ -369,7 +371,7 @@ def test_baseline_rows_recomputed_from_saved_arrays(built):
     from primsel.selection.registry import make_selector
 
     table = pd.read_csv(built / "results" / "tables" / "table3_baselines.csv").set_index("method")
-    assert {"nca_global", "lightning", "fullscan", *TINY["learners"]} <= set(table.index)
+    assert {"nca_global", "lightning", "fullscan", *FITTED} <= set(table.index)
     assert not table.loc["fullscan", "from_paper"] and table.loc["euclidean", "from_paper"]
     with np.load(built / "results" / "motion" / "seed0" / "data.npz") as z:
         d = {k: z[k] for k in z.files}
@@ -442,7 +444,7 @@ def test_scaling_table_recomputed_from_the_saved_arrays(built):
     table = pd.read_csv(d / "table.csv")
     sizes = TINY["motion"]["scaling"]["sizes"]
     assert set(table["size"]) == set(sizes)
-    assert set(table["method"]) == {*TINY["learners"], "fullscan"}
+    assert set(table["method"]) == {*FITTED, "fullscan"}
     best = table.groupby("size")["best_cost"].first().loc[sorted(sizes)].to_numpy()
     assert np.all(np.diff(best) <= 1e-12), "a larger library cannot have a worse best primitive"
     times = pd.read_csv(d / "selection_time.csv")
@@ -467,7 +469,7 @@ def test_adding_a_library_size_runs_only_its_jobs(built):
         *[("scaling_costs_shard", f"split=train, size=4, shard={s}") for s in range(shards)],
         ("scaling_data", "size=4"),
         ("scaling_near_far_split", "size=4"),
-        *[("scaling_fit_learner", f"size=4, learner={name}") for name in TINY["learners"]],
+        *[("scaling_fit_learner", f"size=4, learner={name}") for name in FITTED],
         ("scaling_table", ""),
         ("scaling_report", ""),
         ("summary", ""),
@@ -522,7 +524,7 @@ def test_adding_a_motion_sweep_value_runs_only_its_cell(built):
 def test_online_pipeline_runs_with_its_fallback_and_the_summary_matches_the_runs(built):
     res = built / "results"
     n = TINY["motion"]["online"]["n_problems"]
-    selectors = [*TINY["learners"], *TINY["motion"]["online"]["baselines"]]
+    selectors = [*FITTED, *TINY["motion"]["online"]["baselines"]]
     rows = pd.read_csv(res / "tables" / "online.csv")
     assert set(rows["method"]) == {*selectors, "prmstar", "rrtconnect"}
     assert (rows.groupby("method").size() == n).all()
@@ -553,3 +555,81 @@ def test_online_pipeline_runs_with_its_fallback_and_the_summary_matches_the_runs
         assert summary.at[method, "fallback_rate"] == pytest.approx(
             run["fallback_ran"].mean(), rel=1e-5
         )
+
+
+# --------------------------------------------------------------------------- intervals
+
+
+def test_table3_interval_columns_recomputed_from_the_saved_arrays(built):
+    """The paired columns of Table III against regrets recomputed from data.npz and the
+    saved models: the differences are means of per-problem differences, every interval
+    holds its estimate and lies within the per-problem range, and "beats" is the interval
+    below zero."""
+    from primsel.selection import load_learner
+
+    res = built / "results"
+    table = pd.read_csv(res / "tables" / "table3_motion.csv").set_index("learner")
+    regrets = {}
+    for name in FITTED:
+        per_seed = []
+        for seed in TINY["motion"]["seeds"]:
+            with np.load(res / "motion" / f"seed{seed}" / "data.npz") as z:
+                X, cost = z["test_X"], z["test_cost"]
+            sel = load_learner(res / "motion" / f"seed{seed}" / name / "model.npz").select(X)
+            per_seed.append(cost[np.arange(len(sel)), sel] - cost.min(axis=1))
+        regrets[name] = np.concatenate(per_seed)
+    predictors = [n for n in TINY["predictors"] if n != "constant"]
+    best = min(predictors, key=lambda n: regrets[n].mean())
+    for name, r in regrets.items():
+        row = table.loc[name]
+        assert row["test_loss_mean"] == pytest.approx(r.mean(), abs=1e-6)
+        assert r.min() - 1e-9 <= row["test_loss_lo"] <= r.mean() + 1e-9
+        assert r.mean() - 1e-9 <= row["test_loss_hi"] <= r.max() + 1e-9
+        assert row["best_predictor"] == best
+        for ref, ref_name in (
+            ("euclidean", "euclidean"),
+            ("constant", "constant"),
+            ("best_predictor", best),
+        ):
+            d = r - regrets[ref_name]
+            assert row[f"diff_vs_{ref}"] == pytest.approx(d.mean(), abs=1e-6)
+            lo, hi = row[f"diff_vs_{ref}_lo"], row[f"diff_vs_{ref}_hi"]
+            assert d.min() - 1e-9 <= lo <= d.mean() + 1e-9 <= hi + 2e-9 <= d.max() + 3e-9
+            assert bool(row[f"beats_{ref}"]) == (hi < 0)
+    assert not table.loc["euclidean", "beats_euclidean"]
+
+
+def test_synthetic_paired_table_recomputed_from_the_evaluations(built):
+    """table1's paired comparisons: the per-seed differences of eval.json test losses, a
+    Student-t interval computed here with scipy directly, and the best cost predictor."""
+    from scipy import stats
+
+    res = built / "results"
+    paired = pd.read_csv(res / "tables" / "table1_synthetic_paired.csv")
+    seeds = TINY["synthetic"]["seeds"]
+    for dataset in TINY["synthetic"]["tables"]["table1_synthetic"]:
+
+        def losses(name, dataset=dataset):
+            path = res / "synthetic" / dataset
+            return np.array(
+                [
+                    json.loads((path / f"seed{s}" / name / "eval.json").read_text())["test_loss"]
+                    for s in seeds
+                ]
+            )
+
+        predictors = [n for n in TINY["predictors"] if n != "constant"]
+        best = min(predictors, key=lambda n: losses(n).mean())
+        for kind, ref in (("euclidean", "euclidean"), ("best cost predictor", best)):
+            rows = paired[(paired["dataset"] == dataset) & (paired["reference_kind"] == kind)]
+            assert set(rows["reference"]) == {ref}
+            assert set(rows["learner"]) == set(FITTED) - {ref}
+            for r in rows.itertuples():
+                d = losses(r.learner) - losses(ref)
+                lo, hi = stats.t.interval(0.9, len(d) - 1, loc=d.mean(), scale=stats.sem(d))
+                assert r.diff == pytest.approx(d.mean(), abs=1e-6)
+                if np.isfinite(lo):
+                    assert (r.diff_lo, r.diff_hi) == pytest.approx((lo, hi), abs=1e-5)
+                assert r.beats == bool(
+                    np.isfinite(hi) and hi < 0 or (d.std() == 0 and d.mean() < 0)
+                )

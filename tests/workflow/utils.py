@@ -94,6 +94,10 @@ TIMING_FILES = (
     "speedup.png",
     "speedup.pdf",
     "table3_baselines.md",  # shows measured selection times
+    # the tables' Markdown shows the measured fit and selection times (the CSVs do not)
+    "table1_synthetic.md",
+    "table2_ablation.md",
+    "table3_motion.md",
     "topk_timing.csv",
     "topk.md",  # shows expected online times
     "topk.png",
@@ -129,9 +133,11 @@ def result_files(workdir: Path) -> list[Path]:
 
 
 def _without_timings(text: bytes) -> dict:
-    """An eval.json without the fit's wall time (``fit_seconds``, ``fit_report.*_seconds``)."""
+    """An eval.json without its wall times (``fit_seconds``, ``select_seconds``,
+    ``fit_report.*_seconds``)."""
     j = json.loads(text)
     j.pop("fit_seconds", None)
+    j.pop("select_seconds", None)
     if isinstance(j.get("fit_report"), dict):
         j["fit_report"] = {k: v for k, v in j["fit_report"].items() if not k.endswith("_seconds")}
     return j
@@ -166,13 +172,17 @@ def compare_outputs(a: Path, b: Path, only: list | None = None) -> int:
 def small_config(tiny: dict) -> dict:
     """A smaller study than ``tiny`` that still runs every rule (for the slow executor tests).
 
-    Two learners, two synthetic datasets, one adaptation-cost shard per split; the sweeps are
-    kept on the remaining datasets and learners.
+    Two learners, the constant predictor, two synthetic datasets, one
+    adaptation-cost shard per split; the sweeps are kept on the remaining datasets and
+    learners.
     """
     cfg = copy.deepcopy(tiny)
     learners = [lr for lr in ("euclidean", "kissme_local") if lr in cfg["learners"]]
     cfg["learners"] = learners
-    cfg["learner_params"] = {k: v for k, v in cfg["learner_params"].items() if k in learners}
+    # the constant choice only (the intervals' second reference)
+    cfg["predictors"] = [p for p in ("constant",) if p in cfg.get("predictors", [])]
+    kept = [*learners, *cfg["predictors"]]
+    cfg["learner_params"] = {k: v for k, v in cfg["learner_params"].items() if k in kept}
     syn = cfg["synthetic"]
     keep = [d for d in ("basic", "noisy") if d in syn["datasets"]]
     syn["datasets"] = {d: syn["datasets"][d] for d in keep}

@@ -63,7 +63,11 @@ def learner_code(*learners, extra=()):
 # The motion study's pipeline: problems, planning, adaptation (and what they import).
 MOTION_CODE = ["motion.study", "motion.costs"]
 
-LEARNERS = list(config["learners"])
+# Every selector fitted by the learner rules, in table order: the paper's learners, then
+# the cost predictors (not from the paper; tables mark them).
+FITTED = [*config["learners"], *config["predictors"]]
+# Every interval in the tables: coverage, resamples and seed (params of the table rules).
+INTERVALS = dict(config["intervals"])
 SYN = config["synthetic"]
 SYN_SEEDS = list(SYN["seeds"])
 SYN_TABLES = SYN["tables"]
@@ -79,7 +83,7 @@ SYN_DATASETS = list(dict.fromkeys(d for names in SYN_TABLES.values() for d in na
 
 wildcard_constraints:
     dataset="[a-z][a-z0-9_]*",
-    learner="|".join(LEARNERS),
+    learner="|".join(FITTED),
     seed=r"\d+",
     group=r"synthetic/[a-z][a-z0-9_]*",
     # sweeps by name (results/sweeps/library_size/ is the motion library-size scaling)

@@ -52,6 +52,7 @@ rule fit_learner:
     threads: 1
     params:
         learner_params=lambda wc: config["learner_params"].get(wc.learner, {}),
+        timing=config["selection_timing"],
         seeds=SYN_SEEDS,
         # The synthetic study knows every training cost, so its train loss uses them all.
         train_cost_key="train_cost_full",
@@ -95,6 +96,7 @@ use rule fit_learner as motion_fit_learner with:
         "results/benchmarks/motion/{learner}.tsv"
     params:
         learner_params=lambda wc: config["learner_params"].get(wc.learner, {}),
+        timing=config["selection_timing"],
         seeds=MOTION_SEEDS,
         # Training problems have 20 of 100 edges: the train loss counts the problems whose
         # selected primitive is among them (train_coverage in eval.json).

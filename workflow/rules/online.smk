@@ -12,7 +12,7 @@ ONLINE_RUN = "results/motion/online/{method}_online.npz"
 # method -> kind, in table order: learners, collision-count baselines (planar_arm only:
 # they count the arm's collisions), planners
 ONLINE_KIND = {
-    **{m: "learner" for m in LEARNERS},
+    **{m: "learner" for m in FITTED},
     **{m: "baseline" for m in ONLINE["baselines"] if MOTION_HAS_ARM},
     "prmstar": "planner",
     "rrtconnect": "planner",
@@ -131,7 +131,7 @@ rule motion_online_report:
     threads: 1
     params:
         methods=ONLINE_METHODS,
-        learners=LEARNERS,
+        learners=FITTED,
         seed=ONLINE_SEED,
         plan_time_s=ONLINE["plan_time_s"],
         rrtconnect_cap_s=ONLINE["rrtconnect_cap_s"],

@@ -103,6 +103,7 @@ use rule fit_learner as scaling_fit_learner with:
         size=r"\d+",
     params:
         learner_params=lambda wc: config["learner_params"].get(wc.learner, {}),
+        timing=config["selection_timing"],
         seeds=[SCALE_SEED],
         train_cost_key="train_cost",
         group=lambda wc: f"library_size/size~{wc.size}",
@@ -114,14 +115,14 @@ rule scaling_table:
         evals=expand(
             f"{SCALE_DIR}/{{cell}}/{{learner}}/eval.json",
             cell=SCALE_CELLS,
-            learner=LEARNERS,
+            learner=FITTED,
         ),
         models=expand(
             f"{SCALE_DIR}/{{cell}}/{{learner}}/model.npz",
             cell=SCALE_CELLS,
-            learner=LEARNERS,
+            learner=FITTED,
         ),
-        code=learner_code(*LEARNERS, extra=("extensions.scaling", *MOTION_CODE)),
+        code=learner_code(*FITTED, extra=("extensions.scaling", *MOTION_CODE)),
     output:
         csv=f"{SCALE_DIR}/table.csv",
         timing=f"{SCALE_DIR}/selection_time.csv",
@@ -134,11 +135,13 @@ rule scaling_table:
     threads: 1
     params:
         sizes=SCALING_SIZES,
-        learners=LEARNERS,
+        learners=FITTED,
         # the full scan counts the arm's collisions: left out without it
         fullscan=MOTION["baselines"]["fullscan"] if MOTION_HAS_ARM else None,
         domain=MOTION_ROBOT,
         repeats=MOTION["timing_repeats"],
+        timing_queries=config["selection_timing"]["queries"],
+        intervals=INTERVALS,
     script:
         "../scripts/scaling_table.py"
 
@@ -166,5 +169,6 @@ rule scaling_report:
     threads: 1
     params:
         nominal_adapt_s=MOTION["speedup"]["nominal_adapt_s"],
+        level=INTERVALS["level"],
     script:
         "../scripts/scaling_report.py"

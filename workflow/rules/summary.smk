@@ -6,6 +6,7 @@ from types import SimpleNamespace
 rule summary:
     input:
         synthetic=expand("results/tables/{table}.csv", table=list(SYN_TABLES)),
+        paired=expand("results/tables/{table}_paired.csv", table=list(SYN_TABLES)),
         paper="workflow/resources/paper_results.csv",
         table3="results/tables/table3_motion.csv",
         speedup="results/tables/speedup.csv",
@@ -20,7 +21,7 @@ rule summary:
         planning=expand(f"{MOTION_DIR}/planning_summary.json", seed=MOTION_SEEDS),
         costs=expand(f"{MOTION_DIR}/costs_summary.json", seed=MOTION_SEEDS),
         sweeps=expand("results/sweeps/{name}/table.csv", name=list(SWEEPS)),
-        code=pkg("report.summary"),
+        code=pkg("report.summary", "report.conclusions"),
     output:
         md=report(
             "results/summary.md",
@@ -38,6 +39,7 @@ rule summary:
         synthetic={name: list(datasets) for name, datasets in SYN_TABLES.items()},
         paper_tables={name: name.split("_")[0] for name in SYN_TABLES},
         motion_seeds=MOTION_SEEDS,
+        level=INTERVALS["level"],
         # sweep name -> what it varies its parameter on (as in the sweep's own table)
         sweeps={name: sweep_subject(SimpleNamespace(sweep=name)) for name in SWEEPS},
     script:

@@ -7,10 +7,10 @@ rule synthetic_table:
             "results/synthetic/{dataset}/seed{seed}/{learner}/eval.json",
             dataset=SYN_TABLES[wc.table],
             seed=SYN_SEEDS,
-            learner=LEARNERS,
+            learner=FITTED,
         ),
         paper="workflow/resources/paper_results.csv",
-        code=pkg("report.tables"),
+        code=pkg("report.tables", "extensions.intervals"),
     output:
         csv=report(
             "results/tables/{table}.csv",
@@ -21,6 +21,7 @@ rule synthetic_table:
         md="results/tables/{table}.md",
         vs_paper="results/tables/{table}_vs_paper.md",
         fit_seconds="results/tables/{table}_fit_seconds.csv",
+        paired="results/tables/{table}_paired.csv",
     log:
         "results/logs/tables/{table}.log",
     benchmark:
@@ -36,19 +37,26 @@ rule synthetic_table:
         title=lambda wc: table_title(wc.table),
         metrics=["test_loss", "test_accuracy"],
         compare_metrics=["test_loss"],
+        level=INTERVALS["level"],
     script:
         "../scripts/make_table.py"
 
 
-use rule synthetic_table as motion_table with:
+rule motion_table:
     input:
         evals=expand(
             "results/motion/seed{seed}/{learner}/eval.json",
             seed=MOTION_SEEDS,
-            learner=LEARNERS,
+            learner=FITTED,
         ),
+        models=expand(
+            "results/motion/seed{seed}/{learner}/model.npz",
+            seed=MOTION_SEEDS,
+            learner=FITTED,
+        ),
+        data=expand("results/motion/seed{seed}/data.npz", seed=MOTION_SEEDS),
         paper="workflow/resources/paper_results.csv",
-        code=pkg("report.tables"),
+        code=learner_code(*FITTED, extra=("report.tables", "extensions.intervals")),
     output:
         csv=report(
             "results/tables/table3_motion.csv",
@@ -63,12 +71,19 @@ use rule synthetic_table as motion_table with:
         "results/logs/tables/table3_motion.log",
     benchmark:
         "results/benchmarks/tables/table3_motion.tsv"
+    conda:
+        ENV_FILE
+    threads: 1
     params:
-        datasets=["motion"],
-        paper_table="table3",
+        **INTERVALS,
+        learners=FITTED,
+        seeds=MOTION_SEEDS,
+        # the models' keys in input order (expand: seed outer, learner inner)
+        model_keys=[f"{s}/{m}" for s in MOTION_SEEDS for m in FITTED],
         title=table_title("table3_motion"),
         metrics=["train_loss", "test_loss"],
-        compare_metrics=["train_loss", "test_loss"],
+    script:
+        "../scripts/motion_table.py"
 
 
 rule speedup:
@@ -79,9 +94,9 @@ rule speedup:
         models=expand(
             "results/motion/seed{seed}/{learner}/model.npz",
             seed=MOTION_SEEDS[0],
-            learner=LEARNERS,
+            learner=FITTED,
         ),
-        code=learner_code(*LEARNERS, extra=("motion.speedup",)),
+        code=learner_code(*FITTED, extra=("motion.speedup",)),
     output:
         csv="results/tables/speedup.csv",
         measured="results/tables/speedup_measured.csv",
@@ -93,7 +108,7 @@ rule speedup:
         ENV_FILE
     threads: 1
     params:
-        learners=LEARNERS,
+        learners=FITTED,
         nominal_adapt_s=MOTION["speedup"]["nominal_adapt_s"],
         nominal_plan_s=MOTION["speedup"]["nominal_plan_s"],
     script:
@@ -134,14 +149,17 @@ rule motion_baselines:
         evals=expand(
             "results/motion/seed{seed}/{learner}/eval.json",
             seed=MOTION_SEEDS[0],
-            learner=LEARNERS,
+            learner=FITTED,
         ),
         models=expand(
             "results/motion/seed{seed}/{learner}/model.npz",
             seed=MOTION_SEEDS[0],
-            learner=LEARNERS,
+            learner=FITTED,
         ),
-        code=learner_code(*LEARNERS, extra=("extensions.baselines", *MOTION_CODE)),
+        code=learner_code(
+            *FITTED,
+            extra=("extensions.baselines", "extensions.intervals", *MOTION_CODE),
+        ),
     output:
         csv="results/tables/table3_baselines.csv",
         timing="results/tables/table3_baselines_timing.json",
@@ -153,7 +171,8 @@ rule motion_baselines:
         ENV_FILE
     threads: 1
     params:
-        learners=LEARNERS,
+        **INTERVALS,
+        learners=FITTED,
         # Lightning and the full scan count the arm's collisions (MOTION_HAS_ARM)
         baselines={
             k: v
@@ -161,6 +180,7 @@ rule motion_baselines:
             if MOTION_HAS_ARM or k not in COLLISION_COUNT
         },
         repeats=MOTION["timing_repeats"],
+        timing_queries=config["selection_timing"]["queries"],
         domain=MOTION_ROBOT,
     script:
         "../scripts/motion_baselines.py"
@@ -180,6 +200,8 @@ rule motion_baselines_report:
     conda:
         ENV_FILE
     threads: 1
+    params:
+        level=INTERVALS["level"],
     script:
         "../scripts/motion_baselines_report.py"
 
@@ -192,9 +214,11 @@ rule motion_topk:
         models=expand(
             "results/motion/seed{seed}/{learner}/model.npz",
             seed=MOTION_SEEDS[0],
-            learner=LEARNERS,
+            learner=FITTED,
         ),
-        code=learner_code(*LEARNERS, extra=("extensions.retrieval",)),
+        code=learner_code(
+            *FITTED, extra=("extensions.retrieval", "extensions.intervals")
+        ),
     output:
         csv="results/tables/topk.csv",
         timing="results/tables/topk_timing.csv",
@@ -206,7 +230,8 @@ rule motion_topk:
         ENV_FILE
     threads: 1
     params:
-        learners=LEARNERS,
+        **INTERVALS,
+        learners=FITTED,
         k_max=MOTION["topk_max"],
     script:
         "../scripts/motion_topk.py"
@@ -215,6 +240,7 @@ rule motion_topk:
 rule motion_topk_report:
     input:
         timing="results/tables/topk_timing.csv",
+        selection="results/tables/table3_baselines_timing.json",
         code=pkg("report.extensions", "report.plots"),
     output:
         md="results/tables/topk.md",
@@ -232,7 +258,8 @@ rule motion_topk_report:
         ENV_FILE
     threads: 1
     params:
-        learners=LEARNERS,
+        learners=FITTED,
         k_max=MOTION["topk_max"],
+        level=INTERVALS["level"],
     script:
         "../scripts/motion_topk_report.py"

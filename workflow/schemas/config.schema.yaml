@@ -7,6 +7,13 @@ $defs:
   learner_name:
     type: string
     enum: [random, euclidean, direct_global, covariance_local, kissme_global, kissme_local, lmnn_global, lmnn_local]
+  predictor_name:
+    type: string
+    enum: [constant, cost_ridge, cost_boosted, cost_pairwise]
+  selector_name:
+    description: "a paper learner or a predictor"
+    type: string
+    enum: [random, euclidean, direct_global, covariance_local, kissme_global, kissme_local, lmnn_global, lmnn_local, constant, cost_ridge, cost_boosted, cost_pairwise]
   positive_int:
     type: integer
     minimum: 1
@@ -32,9 +39,30 @@ properties:
     minItems: 1
     uniqueItems: true
     items: {$ref: "#/$defs/learner_name"}
+  predictors:
+    description: "selectors that predict the cost (not from the paper), fitted beside the learners"
+    type: array
+    uniqueItems: true
+    items: {$ref: "#/$defs/predictor_name"}
+    default: [constant, cost_ridge, cost_boosted, cost_pairwise]
+  selection_timing:
+    type: object
+    additionalProperties: false
+    default: {queries: 50, repeats: 3}
+    properties:
+      queries: {$ref: "#/$defs/positive_int", default: 50}
+      repeats: {$ref: "#/$defs/positive_int", default: 3}
+  intervals:
+    type: object
+    additionalProperties: false
+    default: {level: 0.9, n_resamples: 2000, seed: 0}
+    properties:
+      level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9}
+      n_resamples: {type: integer, minimum: 100, default: 2000}
+      seed: {type: integer, minimum: 0, default: 0}
   learner_params:
     type: object
-    propertyNames: {$ref: "#/$defs/learner_name"}
+    propertyNames: {$ref: "#/$defs/selector_name"}
     additionalProperties: {type: object}
   synthetic:
     type: object
@@ -99,7 +127,7 @@ properties:
         learners:
           type: array
           minItems: 1
-          items: {$ref: "#/$defs/learner_name"}
+          items: {$ref: "#/$defs/selector_name"}
   motion_sweeps:
     type: object
     additionalProperties:
@@ -121,7 +149,7 @@ properties:
         learners:
           type: array
           minItems: 1
-          items: {$ref: "#/$defs/learner_name"}
+          items: {$ref: "#/$defs/selector_name"}
   motion:
     type: object
     additionalProperties: false

@@ -9,4 +9,4 @@ from primsel.runtime import setup_logging
 log = setup_logging(snakemake.log[0])
 table = pd.read_csv(snakemake.input.csv)
 seconds = read_json(snakemake.input.timing)["selection_seconds_median"]
-write_text(snakemake.output.md, baselines_markdown(table, seconds))
+write_text(snakemake.output.md, baselines_markdown(table, seconds, snakemake.params.level))

@@ -12,6 +12,8 @@ losses = pd.read_csv(snakemake.input.csv)
 times = pd.read_csv(snakemake.input.timing)
 adapt = read_json(snakemake.input.adapt_timing)
 adapt_s = adapt["trial_seconds"] / adapt["trials"]
-md = scaling_markdown(losses, times, adapt_s, snakemake.params.nominal_adapt_s)
+md = scaling_markdown(
+    losses, times, adapt_s, snakemake.params.nominal_adapt_s, snakemake.params.level
+)
 write_text(snakemake.output.md, md)
 plot_library_scaling(losses, times, snakemake.output.png, snakemake.output.pdf)

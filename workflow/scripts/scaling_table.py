@@ -20,7 +20,16 @@ fullscan = None if p.fullscan is None else make_selector("fullscan", **p.fullsca
 losses, times = [], []
 for size, data_path in zip(p.sizes, snakemake.input.data, strict=True):
     learners = {name: (read_json(next(evals)), load_learner(next(models))) for name in p.learners}
-    rows = size_rows(size, load_npz(data_path), learners, fullscan, domain, p.repeats)
+    rows = size_rows(
+        size,
+        load_npz(data_path),
+        learners,
+        fullscan,
+        domain,
+        p.repeats,
+        p.intervals,
+        p.timing_queries,
+    )
     losses += rows[0]
     times += rows[1]
     log.info("size %d: %d methods evaluated", size, len(learners) + (fullscan is not None))

@@ -11,8 +11,10 @@ limit_threads(snakemake.threads)
 
 i, p = snakemake.input, snakemake.params
 synthetic = [
-    SyntheticTable(name, pd.read_csv(path), list(p.synthetic[name]), p.paper_tables[name])
-    for name, path in zip(p.synthetic, i.synthetic, strict=True)
+    SyntheticTable(
+        name, pd.read_csv(path), list(p.synthetic[name]), p.paper_tables[name], pd.read_csv(paired)
+    )
+    for name, path, paired in zip(p.synthetic, i.synthetic, i.paired, strict=True)
 ]
 sweeps = [
     Sweep(name, pd.read_csv(path), p.sweeps[name])
@@ -37,6 +39,7 @@ run = RunTables(
     online=pd.read_csv(i.online),
     motion_runs=runs,
     sweeps=sweeps,
+    level=p.level,
 )
 write_text(snakemake.output.md, summary_markdown(run))
 log.info("wrote %s", snakemake.output.md)

@@ -4,7 +4,7 @@ import pandas as pd
 
 from primsel.io import write_csv, write_text
 from primsel.report.plots import plot_sweep
-from primsel.report.tables import LEARNER_LABELS, fmt, markdown_table
+from primsel.report.tables import fmt, markdown_table, method_label
 from primsel.runtime import limit_threads, setup_logging
 
 log = setup_logging(snakemake.log[0])
@@ -21,7 +21,7 @@ rows = []
 for learner in dict.fromkeys(table["learner"]):
     sub = table[table["learner"] == learner].set_index("value")
     rows.append(
-        [LEARNER_LABELS.get(learner, learner)]
+        [method_label(learner, " *")]
         + [fmt(sub.at[v, "test_loss_mean"], sub.at[v, "test_loss_std"]) for v in values]
     )
 title = f"Sweep of {snakemake.params.param} on {snakemake.params.dataset}: test loss"

@@ -9,73 +9,14 @@ selectors cross over.
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Mapping
 
 import numpy as np
 
 from primsel.extensions.collision_count import select_for_test_problems
-from primsel.selection.evaluation import selection_row
-
-
-def selection_time_per_query(selector, X, repeats: int = 3) -> dict[str, float]:
-    """Measured wall time of ``selector.select`` per query, batched and one query at a time.
-
-    ``batch_s``: min over ``repeats`` of (time of ``select(X)``) / n, the throughput view;
-    ``single_*``: ``select(X[i:i+1])`` per query (what an online pipeline pays, Python call
-    overhead included): median and mean over queries of the per-query minimum over repeats.
-    One untimed call first, so lazy set-up (e.g. a k-d tree, BLAS warm-up) is not charged.
-
-    Parameters
-    ----------
-    selector : object
-        Anything with ``select(X)``, usually a fitted
-        :class:`~primsel.selection.base.PrimitiveSelector`.
-    X : (n, d) array_like
-        Queries, n >= 1.
-    repeats : int
-        Timed repetitions, >= 1.
-
-    Returns
-    -------
-    dict
-        ``n_queries`` and the times in seconds ``batch_s``, ``single_median_s``,
-        ``single_mean_s``, ``single_max_s`` (measurements, not reproducible).
-
-    Raises
-    ------
-    TypeError
-        If ``selector`` has no ``select``.
-    ValueError
-        If ``X`` is not a non-empty 2-D array or ``repeats`` not a positive integer.
-    """
-    if not hasattr(selector, "select"):
-        raise TypeError(f"selector must have a select(X) method, got {type(selector).__name__}")
-    X = np.asarray(X, dtype=np.float64)
-    if X.ndim != 2 or X.shape[0] < 1:
-        raise ValueError(f"X must be a non-empty (n, d) array, got shape {X.shape}")
-    if isinstance(repeats, bool) or not isinstance(repeats, (int, np.integer)) or repeats < 1:
-        raise ValueError(f"repeats must be a positive integer, got {repeats!r}")
-    n = X.shape[0]
-    selector.select(X[:1])
-    batch = np.inf
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        selector.select(X)
-        batch = min(batch, (time.perf_counter() - t0) / n)
-    single = np.full(n, np.inf)
-    for _ in range(repeats):
-        for i in range(n):
-            t0 = time.perf_counter()
-            selector.select(X[i : i + 1])
-            single[i] = min(single[i], time.perf_counter() - t0)
-    return {
-        "n_queries": int(n),
-        "batch_s": float(batch),
-        "single_median_s": float(np.median(single)),
-        "single_mean_s": float(np.mean(single)),
-        "single_max_s": float(np.max(single)),
-    }
+from primsel.extensions.intervals import paired_comparison_columns, per_problem_regret
+from primsel.selection.evaluation import selection_row, selection_time_per_query
+from primsel.selection.registry import COST_PREDICTORS
 
 
 def linear_time_model(sizes, seconds) -> dict[str, float]:
@@ -166,6 +107,8 @@ def size_rows(
     fullscan,
     arm,
     repeats: int = 3,
+    intervals: Mapping | None = None,
+    timing_queries: int | None = None,
 ) -> tuple[list[dict], list[dict]]:
     """Loss and selection-time rows of one library size, the full scan included.
 
@@ -183,11 +126,18 @@ def size_rows(
         The robot, for the full scan (an Arm or the planar_arm domain).
     repeats : int
         Repeats of the selection-time measurement.
+    intervals : mapping, optional
+        ``level``, ``n_resamples``, ``seed`` of the paired bootstrap over test problems
+        (:func:`~primsel.extensions.intervals.paired_comparison_columns`); its defaults
+        when not given.
+    timing_queries : int, optional
+        Time the first this many test problems (all when None).
 
     Returns
     -------
     losses : list of dict
-        size, method, train/test loss, accuracy, selected cost, best_cost (mean min cost).
+        size, method, train/test loss, accuracy, selected cost, best_cost (mean min cost)
+        and the interval columns against Euclidean and the constant choice.
     times : list of dict
         size, method, kind, n_features and
         :func:`selection_time_per_query`'s columns (measurements).
@@ -195,15 +145,17 @@ def size_rows(
     cost = data["test_cost"]
     best = float(cost.min(axis=1).mean())
     d = int(data["test_X"].shape[1])
-    losses, times = [], []
+    losses, times, regrets = [], [], {}
     for name, (ev, selector) in learners.items():
         keys = ("train_loss", "test_loss", "test_accuracy", "test_selected_cost")
         losses.append({"size": size, "method": name, **{k: ev[k] for k in keys}, "best_cost": best})
-        t = selection_time_per_query(selector, data["test_X"], repeats=repeats)
+        t = selection_time_per_query(selector, data["test_X"][:timing_queries], repeats=repeats)
         times.append({"size": size, "method": name, "kind": selector.kind, "n_features": d, **t})
+        regrets[name] = per_problem_regret(cost, selector.select(data["test_X"]))
     if fullscan is None:
-        return losses, times
+        return _with_intervals(losses, regrets, intervals), times
     idx, _, secs = select_for_test_problems(fullscan, data, arm)
+    regrets["fullscan"] = per_problem_regret(cost, idx)
     losses.append(
         {"size": size, "method": "fullscan", "train_loss": float("nan")}
         | {**selection_row(cost, idx), "best_cost": best}
@@ -217,7 +169,12 @@ def size_rows(
             "single_max_s": float(secs.max()),
         }
     )
-    return losses, times
+    return _with_intervals(losses, regrets, intervals), times
+
+
+def _with_intervals(losses: list[dict], regrets: dict, intervals: Mapping | None) -> list[dict]:
+    cols = paired_comparison_columns(regrets, best_of=COST_PREDICTORS, **dict(intervals or {}))
+    return [row | cols[row["method"]] for row in losses]
 
 
 __all__ = [

@@ -9,51 +9,58 @@ from __future__ import annotations
 import pandas as pd
 
 from primsel.extensions.scaling import crossover_size, linear_time_model, size_reaching
-from primsel.report.tables import LEARNER_LABELS, markdown_table, method_label
+from primsel.report.tables import REFERENCE_LABELS, interval_cell, markdown_table, method_label
 
 
-def baselines_markdown(table: pd.DataFrame, seconds: dict[str, float]) -> str:
-    """Table III with the selectors a user would pick instead.
+def baselines_markdown(table: pd.DataFrame, seconds: dict[str, float], level: float) -> str:
+    """Table III with the selectors a user would pick instead, with paired intervals.
 
     Parameters
     ----------
     table : DataFrame
-        ``table3_baselines.csv``: method, label, from_paper, train/test loss, selected cost.
+        ``table3_baselines.csv``: method, label, from_paper, train/test loss, selected cost,
+        and the interval columns of
+        :func:`~primsel.extensions.intervals.paired_comparison_columns`.
     seconds : dict
         Median selection time per single query by method (a measurement).
+    level : float
+        Coverage of the intervals.
 
     Returns
     -------
     str
     """
-    rows = [
-        [
-            r.label + ("" if r.from_paper else " *"),
-            f"{r.train_loss:.3f}" if r.train_loss == r.train_loss else "n/a",
-            f"{r.test_loss:.3f}",
-            f"{r.test_selected_cost:.3f}",
-            f"{seconds[r.method] * 1e6:.0f}",
+    refs = [r for r in ("euclidean", "constant") if f"beats_{r}" in table.columns]
+    rows = []
+    for r in table.to_dict("records"):
+        row = [
+            r["label"] + ("" if r["from_paper"] else " *"),
+            f"{r['train_loss']:.3f}" if r["train_loss"] == r["train_loss"] else "n/a",
+            interval_cell(r["test_loss"], r["test_loss_lo"], r["test_loss_hi"]),
         ]
-        for r in table.itertuples()
-    ]
-    head = [
-        "Method",
-        "avg train loss",
-        "avg test loss",
-        "failure rate of selection",
-        "selection time (µs)",
-    ]
+        for ref in refs:
+            diff = [r[f"diff_vs_{ref}{s}"] for s in ("", "_lo", "_hi")]
+            row += [interval_cell(*diff, sign="+"), "yes" if r[f"beats_{ref}"] else ""]
+        row += [f"{r['test_selected_cost']:.3f}", f"{seconds[r['method']] * 1e6:.0f}"]
+        rows.append(row)
+    head = ["Method", "avg train loss", "avg test loss [interval]"]
+    for ref in refs:
+        head += [f"− {REFERENCE_LABELS[ref]} [interval]", f"beats {REFERENCE_LABELS[ref]}"]
+    head += ["failure rate of selection", "selection time (µs)"]
     return (
         "## Table III with baselines a user would pick instead (* = not from the paper)\n\n"
-        "Selection time: median per single query on this machine (a measurement; the losses "
-        "are deterministic). Lightning-style: start and goal are fixed in this study, so the "
-        "10 candidates nearest in start/goal tie and are a seeded random draw; full scan: "
-        "every library path is collision-checked in the new problem.\n\n"
-        + markdown_table(head, rows)
+        f'Intervals: {100 * level:g} % paired bootstrap over test problems; "beats": the '
+        "whole interval of the difference below zero. Selection time: median per single "
+        "query on this machine (a measurement; the losses are deterministic). "
+        "Lightning-style: start and goal are fixed in this study, so the 10 candidates "
+        "nearest in start/goal tie and are a seeded random draw; full scan: every library "
+        "path is collision-checked in the new problem.\n\n" + markdown_table(head, rows)
     )
 
 
-def topk_markdown(df: pd.DataFrame, learners, k_max: int, plan_s: float) -> str:
+def topk_markdown(
+    df: pd.DataFrame, learners, k_max: int, plan_s: float, level: float, select_s: dict
+) -> str:
     """Top-k retrieval with fallback: P(all k fail) and the expected online time per k.
 
     Parameters
@@ -66,6 +73,11 @@ def topk_markdown(df: pd.DataFrame, learners, k_max: int, plan_s: float) -> str:
         Largest k shown.
     plan_s : float
         The fallback's measured planning time (s).
+    level : float
+        Coverage of the intervals.
+    select_s : dict
+        Median selection time per single query by learner (s; the baselines table's
+        measurement), shown beside the rows.
 
     Returns
     -------
@@ -73,11 +85,15 @@ def topk_markdown(df: pd.DataFrame, learners, k_max: int, plan_s: float) -> str:
     """
     ks = range(1, k_max + 1)
     md = markdown_table(
-        ["Learner"] + [f"k = {k}" for k in ks],
+        ["Learner", "selection (ms)"] + [f"k = {k}" for k in ks],
         [
-            [LEARNER_LABELS.get(name, name)]
+            [method_label(name, " *")]
+            + [f"{1e3 * select_s[name]:.3f}" if name in select_s else "n/a"]
             + [
-                f"{r.failure_rate:.3f} ({r.expected_s * 1e3:.0f} ms)"
+                interval_cell(r.failure_rate, r.failure_rate_lo, r.failure_rate_hi)
+                + f" ({r.expected_s * 1e3:.0f} ms)"
+                + (" E" if getattr(r, "beats_euclidean", False) else "")
+                + (" C" if getattr(r, "beats_constant", False) else "")
                 for r in df[df["learner"] == name].itertuples()
             ]
             for name in learners
@@ -89,7 +105,11 @@ def topk_markdown(df: pd.DataFrame, learners, k_max: int, plan_s: float) -> str:
         "PRM*. Cells: probability that all k fail (trials of different primitives are "
         "independent, so it is the product of their failure rates per problem, averaged over "
         "test problems) and, in brackets, the expected online time with measured adaptation "
-        f"times and PRM* at {plan_s:.2f} s (a measurement).\n\n" + md
+        f"times and PRM* at {plan_s:.2f} s (a measurement). Square brackets: "
+        f"{100 * level:g} % paired bootstrap interval over test problems; E / C: the "
+        "failure probability is below "
+        "Euclidean's / the constant choice's at the same k, the whole interval of the "
+        "difference below zero. * = not from the paper.\n\n" + md
     )
 
 
@@ -170,8 +190,22 @@ def scaling_crossovers(
     return fits, lines
 
 
+def _loss_cell(r: dict) -> str:
+    if "test_loss_lo" not in r:
+        return f"{r['test_loss']:.3f}"
+    return (
+        interval_cell(r["test_loss"], r["test_loss_lo"], r["test_loss_hi"])
+        + (" E" if r.get("beats_euclidean") is True else "")
+        + (" C" if r.get("beats_constant") is True else "")
+    )
+
+
 def scaling_markdown(
-    losses: pd.DataFrame, times: pd.DataFrame, adapt_s: float, nominal_adapt_s: float
+    losses: pd.DataFrame,
+    times: pd.DataFrame,
+    adapt_s: float,
+    nominal_adapt_s: float,
+    level: float,
 ) -> str:
     """The library-size scaling: loss and selection time per size, and the crossovers.
 
@@ -183,6 +217,8 @@ def scaling_markdown(
         ``selection_time.csv``: size, method, kind, n_features, single_median_s.
     adapt_s, nominal_adapt_s : float
         Measured and nominal time of one adaptation attempt (s).
+    level : float
+        Coverage of the intervals.
 
     Returns
     -------
@@ -197,7 +233,8 @@ def scaling_markdown(
     ]
     _, lines = scaling_crossovers(times, adapt_s, nominal_adapt_s)
     d = int(times["n_features"].iloc[0])
-    loss_cells = _size_cells(losses, methods, sizes, "test_loss", lambda v: f"{v:.3f}")
+    losses = losses.assign(cell=[_loss_cell(r) for r in losses.to_dict("records")])
+    loss_cells = _size_cells(losses, methods, sizes, "cell", str)
     time_cells = _size_cells(times, methods, sizes, "single_median_s", lambda v: f"{v * 1e6:.0f}")
     return (
         "## Library-size scaling (not from the paper)\n\n"
@@ -205,6 +242,10 @@ def scaling_markdown(
         "own training edges and the test costs of its s columns. Full scan: every library "
         "path collision-checked in the new problem (fewest invalid states).\n\n"
         "### Average test loss\n\n"
+        f"[{100 * level:g} % paired bootstrap interval over the size's test problems]; "
+        "E / C: beats "
+        "Euclidean / the constant choice of the same size (the whole interval of the "
+        "difference below zero); * = not from the paper.\n\n"
         + markdown_table(heads, loss_cells + best_row)
         + "\n\n### Selection time per query (µs, median of single queries; a measurement)\n\n"
         + markdown_table(heads, time_cells)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from primsel.report.plots import plt, save_figure
-from primsel.report.tables import LEARNER_LABELS, markdown_table
+from primsel.report.tables import markdown_table, method_label
 
 
 def adaptation_report_markdown(diag: dict) -> str:
@@ -241,7 +241,7 @@ def plot_speedup(rows: list[dict], png, pdf=None) -> None:
     ax.axhline(1.0, color="k", lw=0.8)
     ax.set_xticks(
         x,
-        [LEARNER_LABELS.get(r["learner"], r["learner"]) for r in rows],
+        [method_label(r["learner"], " *") for r in rows],
         rotation=30,
         ha="right",
         fontsize=8,
@@ -280,7 +280,7 @@ def speedup_markdown(rows: list[dict], nominal_adapt_s: float, nominal_plan_s: f
         ],
         [
             [
-                LEARNER_LABELS.get(r["learner"], r["learner"]),
+                method_label(r["learner"], " *"),
                 f"{r['failure_rate']:.3f}",
                 f"{r['expected_s_nominal']:.3f}",
                 f"{r['speedup_nominal']:.2f}x",

@@ -13,7 +13,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from primsel.report.plots import plt, save_figure
-from primsel.report.tables import markdown_table, method_label
+from primsel.report.tables import interval_cell, markdown_table, method_label
 
 
 def _fmt_s(t: float) -> str:
@@ -44,6 +44,17 @@ def _speedup_cell(row: dict, reference: str) -> str:
         return "reference"
     key = f"speedup_vs_{reference}"
     return _fmt_x(row.get(key, math.nan), row.get(key + "_lo"), row.get(key + "_hi"))
+
+
+def _vs_cell(r: dict, prefix: str, ref: str) -> str:
+    """A paired difference against ``ref`` with its interval; ``-`` where there is none."""
+    key = f"{prefix}diff_vs_{ref}"
+    value = r.get(key, math.nan)
+    if value is None or value != value:
+        return "-"
+    cell = interval_cell(value, r[f"{key}_lo"], r[f"{key}_hi"], digits=2, sign="+")
+    beats = r.get(f"{prefix}beats_{ref}")
+    return cell + (" **beats**" if beats is True or beats == "True" else "")
 
 
 def online_markdown(
@@ -97,6 +108,9 @@ def online_markdown(
         "Method",
         "success",
         "fallback rate",
+        f"fallback − Euclidean [{pct}]",
+        f"fallback − constant [{pct}]",
+        "selection (median)",
         "mean",
         "median",
         "p10",
@@ -114,6 +128,9 @@ def online_markdown(
                     method_label(r["method"]),
                     f"{r['success_rate']:.2f}",
                     f"{r['fallback_rate']:.2f}" if _is_pipeline(r) else "-",
+                    _vs_cell(r, "fallback_", "euclidean"),
+                    _vs_cell(r, "fallback_", "constant"),
+                    _fmt_s(r["select_median_s"]) if _is_pipeline(r) else "-",
                     _fmt_s(r["mean_s"]),
                     _fmt_s(r["median_s"]),
                     _fmt_s(r["p10_s"]),
@@ -136,7 +153,9 @@ def online_markdown(
         f"{plan_time_s:g} s. Beside it, from scratch on the same problems: PRM* for "
         f"{plan_time_s:g} s (the paper's baseline) and RRTConnect to its first solution "
         f"(capped at {rrtconnect_cap_s:g} s). Times are wall clock per problem on this "
-        "machine (a measurement: reruns differ). Speedup: ratio of mean times, in brackets "
+        "machine (a measurement: reruns differ). Fallback − Euclidean / constant: the "
+        "paired difference of fallback rates with that selector's pipeline, **beats** where "
+        "the whole interval is below zero. Speedup: ratio of mean times, in brackets "
         f"a {pct} paired bootstrap interval over problems. Path / PRM*: median over the "
         "problems both solved of the path length over PRM*'s.\n",
         f"### All {n} problems\n",

@@ -13,7 +13,8 @@ import pandas as pd  # noqa: E402
 from matplotlib.colors import ListedColormap  # noqa: E402
 
 from primsel.io import atomic_path  # noqa: E402
-from primsel.report.tables import DATASET_LABELS, LEARNER_LABELS, method_label  # noqa: E402
+from primsel.report.tables import DATASET_LABELS, method_label  # noqa: E402
+from primsel.selection.registry import SELECTORS  # noqa: E402
 
 
 def save_figure(fig, png_path, pdf_path=None) -> None:
@@ -119,8 +120,10 @@ def plot_loss_bars(tables: dict[str, pd.DataFrame], png, pdf=None, metric="test_
                 width,
                 yerr=sub[f"{metric}_std"],
                 capsize=2,
-                label=LEARNER_LABELS.get(learner, learner),
-                color=plt.get_cmap("tab10")(i % 10),
+                label=method_label(learner, " *"),
+                color=plt.get_cmap("tab20")(i % 20),
+                # the selectors that are not from the paper are hatched
+                hatch="" if learner not in SELECTORS or SELECTORS[learner].in_paper else "//",
             )
         ax.set_xticks(x, [DATASET_LABELS.get(d, d) for d in datasets])
         ax.set_yscale("log")
@@ -157,7 +160,7 @@ def plot_sweep(table: pd.DataFrame, param: str, title: str, png, pdf=None) -> No
             yerr=sub["test_loss_std"],
             marker="o",
             capsize=3,
-            label=LEARNER_LABELS.get(learner, learner),
+            label=method_label(learner, " *"),
             color=plt.get_cmap("tab10")(i % 10),
         )
     ax.set_xlabel(param)
@@ -189,7 +192,7 @@ def plot_topk(df: pd.DataFrame, png, pdf=None) -> None:
         kw = {
             "marker": "o",
             "color": plt.get_cmap("tab10")(i % 10),
-            "label": LEARNER_LABELS.get(learner, learner),
+            "label": method_label(learner, " *"),
         }
         a.plot(sub["k"], sub["failure_rate"], **kw)
         b.plot(sub["k"], sub["expected_s"], **kw)

@@ -13,15 +13,20 @@ from dataclasses import dataclass, field
 
 import pandas as pd
 
+from primsel.report.conclusions import (
+    motion_conclusions,
+    scaling_conclusions,
+    synthetic_conclusions,
+)
 from primsel.report.tables import (
     DATASET_LABELS,
     PLANNER_LABELS,
     compare_with_paper,
+    interval_cell,
     markdown_table,
     method_label,
     table_title,
 )
-from primsel.selection.registry import label
 
 #: Display names of the from-scratch planners of the online pipeline.
 
@@ -41,12 +46,15 @@ class SyntheticTable:
         Column order (the config's ``synthetic.tables[name]``).
     paper_table : str
         Key of the table in the paper's results (``"table1"``).
+    paired : pandas.DataFrame
+        ``tables/<name>_paired.csv``: the paired comparisons over seeds.
     """
 
     name: str
     table: pd.DataFrame
     datasets: list[str]
     paper_table: str
+    paired: pd.DataFrame = field(default_factory=pd.DataFrame)
 
 
 @dataclass
@@ -104,6 +112,8 @@ class RunTables:
         Per motion seed: ``{"planning": planning_summary.json, "costs": costs_summary.json}``.
     sweeps : list of Sweep
         The synthetic and motion sweeps, in config order.
+    level : float
+        Coverage of the intervals in the tables.
     """
 
     synthetic: list[SyntheticTable]
@@ -120,6 +130,7 @@ class RunTables:
     online: pd.DataFrame
     motion_runs: dict[int, dict] = field(default_factory=dict)
     sweeps: list[Sweep] = field(default_factory=list)
+    level: float = 0.9
 
 
 # --------------------------------------------------------------------------- formatting
@@ -178,7 +189,10 @@ def _pivot(df: pd.DataFrame, row: str, col: str, cell, cols=None) -> tuple[list,
     for key in dict.fromkeys(df[row]):
         sub = df[df[row] == key].set_index(col)
         rows.append(
-            [label(key), *[cell(key, c, sub.loc[c]) if c in sub.index else "n/a" for c in cols]]
+            [
+                method_label(key, " *"),
+                *[cell(key, c, sub.loc[c]) if c in sub.index else "n/a" for c in cols],
+            ]
         )
     return cols, rows
 
@@ -255,24 +269,37 @@ def _runs_statement(motion_runs: dict) -> str:
 
 def _table3(run: RunTables) -> str:
     n = int(run.table3["n_seeds"].max())
-    rows = [
-        [
-            label(r.learner),
-            _mean_std(r.train_loss_mean, r.train_loss_std, n),
-            _mean_std(r.test_loss_mean, r.test_loss_std, n),
-            *[
-                _paper_value(run.paper, "table3", r.learner, r.dataset, m) or "n/a"
-                for m in ("train_loss", "test_loss")
-            ],
+    first = run.baselines.set_index("method")["test_loss"]
+    seed0 = min(run.motion_runs) if run.motion_runs else 0
+    rows = []
+    for r in run.table3.to_dict("records"):
+        row = [
+            method_label(r["learner"], " *"),
+            _mean_std(r["train_loss_mean"], r["train_loss_std"], n),
+            _mean_std(r["test_loss_mean"], r["test_loss_std"], n),
         ]
-        for r in run.table3.itertuples()
-    ]
+        if n > 1:
+            row.append(_num(first.get(r["learner"], math.nan)))
+        row.append(interval_cell(r["test_loss_mean"], r["test_loss_lo"], r["test_loss_hi"]))
+        row += ["yes" if r.get(f"beats_{ref}") is True else "" for ref in ("euclidean", "constant")]
+        row += [
+            _paper_value(run.paper, "table3", r["learner"], r["dataset"], m) or "n/a"
+            for m in ("train_loss", "test_loss")
+        ]
+        rows.append(row)
+    header = ["Learner", "train loss", "test loss"]
+    header += [f"test loss, seed {seed0} alone"] if n > 1 else []
+    header += [f"test loss [{100 * run.level:g} % interval]", "beats Euclidean"]
+    header += ["beats constant", "paper train", "paper test"]
     return _section(
         "### Table III: motion primitives",
         "Average train and test loss (eq. 4, failure rate above the best primitive's), mean "
-        f"over {n} seed(s), beside the paper's values.",
+        f"± std over {n} library seed(s), with a paired bootstrap interval over the test "
+        "problems (pooled over seeds) and whether the whole interval of the difference "
+        "against Euclidean and against the constant choice is below zero; beside the "
+        "paper's values (* = not from the paper).",
         ["tables/table3_motion.csv", "tables/table3_motion_vs_paper.md", "figures/figure2.png"],
-        markdown_table("Learner|train loss|test loss|paper train|paper test".split("|"), rows),
+        markdown_table(header, rows),
     )
 
 
@@ -280,7 +307,7 @@ def _speedup(run: RunTables) -> str:
     df = run.speedup.merge(run.speedup_measured, on="learner", how="left", sort=False)
     rows = [
         [
-            label(r.learner),
+            method_label(r.learner, " *"),
             _num(r.failure_rate),
             f"{r.expected_s_nominal:.3f} s",
             _times(r.speedup_nominal),
@@ -324,18 +351,24 @@ def _baselines(run: RunTables) -> str:
         [
             r.label if bool(r.from_paper) else f"{r.label} *",
             _num(r.train_loss),
-            _num(r.test_loss),
+            interval_cell(r.test_loss, r.test_loss_lo, r.test_loss_hi),
+            "yes" if r.beats_euclidean is True else "",
+            "yes" if r.beats_constant is True else "",
             _num(r.test_selected_cost),
             f"{times[r.method] * 1e6:.0f}" if r.method in times else "n/a",
         ]
         for r in run.baselines.itertuples()
     ]
-    header = "Method|train loss|test loss|failure rate of selection|selection time (µs)"
+    header = (
+        "Method|train loss|test loss [interval]|beats Euclidean|beats constant|"
+        "failure rate of selection|selection time (µs)"
+    )
     return _section(
         "### Baselines beside Table III (* = not from the paper)",
-        "The paper's learners beside what a user would pick instead: scikit-learn NCA, "
-        "Lightning-style retrieval and the full collision scan of every library path; "
-        "selection time is the median of single queries (a measurement).",
+        "Every selector on the first library seed: the paper's learners, the cost "
+        "predictors, scikit-learn NCA, Lightning-style retrieval and the full collision "
+        f"scan of every library path; {100 * run.level:g} % paired bootstrap intervals over "
+        "test problems; selection time is the median of single queries (a measurement).",
         ["tables/table3_baselines.csv", "tables/table3_baselines.md"],
         markdown_table(header.split("|"), rows),
     )
@@ -388,7 +421,7 @@ def _online_rows(df: pd.DataFrame) -> list[list[str]]:
 
     return [
         [
-            method_label(r.method),
+            method_label(r.method, " *"),
             _num(r.success_rate, 2),
             "-" if r.method in PLANNER_LABELS else _num(r.fallback_rate, 2),
             _seconds(r.mean_s),
@@ -457,6 +490,24 @@ def _sweeps_section(run: RunTables) -> str:
     return "\n".join(parts)
 
 
+def _conclusions_section(run: RunTables) -> str:
+    body, wins = synthetic_conclusions([(t.table, t.paired, t.datasets) for t in run.synthetic])
+    times = run.baseline_times.get("selection_seconds_median", {})
+    lines = motion_conclusions(run.baselines, times, run.level)
+    lines += scaling_conclusions(run.scaling, run.scaling_time)
+    where = ", ".join(wins) if wins else "none"
+    return (
+        "## Which selector to pick\n\n"
+        'Read from the tables below (* = not from the paper). "Better" / "worse": '
+        f"the whole {100 * run.level:g} % interval of the paired difference is below / "
+        "above zero (synthetic: Student-t over seeds; motion: bootstrap over test "
+        "problems).\n\n### Synthetic study\n\n"
+        + body
+        + f"\nDatasets where the best paper learner beats the best cost predictor: {where}."
+        "\n\n### Motion study (first library seed)\n\n" + "\n".join(lines) + "\n"
+    )
+
+
 def summary_markdown(run: RunTables) -> str:
     """The results summary of one run as Markdown.
 
@@ -486,6 +537,7 @@ def summary_markdown(run: RunTables) -> str:
     return "\n".join(
         [
             head,
+            _conclusions_section(run),
             _synthetic_section(run),
             _motion_section(run),
             _scaling_section(run),

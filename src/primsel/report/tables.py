@@ -10,6 +10,13 @@ from primsel.selection.registry import LABELS, PAPER_LEARNERS, SELECTORS
 #: Row order and labels of the paper's tables.
 LEARNER_LABELS = {name: LABELS[name] for name in PAPER_LEARNERS}
 
+#: Short names of the references of the paired comparisons, for column headings.
+REFERENCE_LABELS = {
+    "euclidean": "Euclidean",
+    "constant": "constant",
+    "best_predictor": "best cost predictor",
+}
+
 #: The planners that tables show beside the selectors (planning from scratch).
 PLANNER_LABELS = {"prmstar": "PRM* from scratch", "rrtconnect": "RRTConnect from scratch"}
 
@@ -116,7 +123,7 @@ def summarise(
 
 
 def _order(df: pd.DataFrame) -> pd.DataFrame:
-    lorder = {name: i for i, name in enumerate(LEARNER_LABELS)}
+    lorder = {name: i for i, name in enumerate(LABELS)}
     dorder = {name: i for i, name in enumerate(DATASET_LABELS)}
     key = df["learner"].map(lambda x: lorder.get(x, len(lorder))) * 1000 + df["dataset"].map(
         lambda x: dorder.get(x, len(dorder))
@@ -230,11 +237,199 @@ def paper_layout_markdown(
             else "n/a"
             for d in datasets
         ]
-        rows.append([LEARNER_LABELS.get(learner, learner)] + cells)
+        rows.append([method_label(learner, " *")] + cells)
     n = int(summary["n_seeds"].max())
     return (
         f"## {title}\n\n{metric.replace('_', ' ')}, mean ± std over {n} seed(s)\n\n"
         + markdown_table(header, rows)
+        + not_from_paper_note(summary["learner"])
+    )
+
+
+def not_from_paper_note(names) -> str:
+    """The footnote of a table whose rows include selectors that are not from the paper.
+
+    Parameters
+    ----------
+    names : iterable of str
+        The table's method names.
+
+    Returns
+    -------
+    str
+        ``"\n\\* not from the paper ...\n"`` when any name is a registered selector
+        outside the paper, else ``""``.
+    """
+    if any(n in SELECTORS and not SELECTORS[n].in_paper for n in names):
+        return "\n\\* not from the paper (primsel.selection.registry marks these rows)\n"
+    return ""
+
+
+def interval_cell(mean: float, lo: float, hi: float, digits: int = 3, sign: str = "") -> str:
+    """A table cell ``"mean [lo, hi]"`` (``"n/a"`` for a missing mean, no brackets
+    without an interval).
+
+    Parameters
+    ----------
+    mean, lo, hi : float
+        The estimate and its interval.
+    digits : int
+        Decimal places.
+    sign : str
+        ``"+"`` to print the sign of positive numbers (differences).
+
+    Returns
+    -------
+    str
+    """
+    if mean is None or np.isnan(mean):
+        return "n/a"
+    if np.isnan(lo) or np.isnan(hi):
+        return f"{mean:{sign}.{digits}f}"
+    return f"{mean:{sign}.{digits}f} [{lo:{sign}.{digits}f}, {hi:{sign}.{digits}f}]"
+
+
+def seed_comparison_markdown(rows: pd.DataFrame, datasets: list[str], level: float) -> str:
+    """Markdown of the paired comparisons over seeds (``seed_comparison_rows``).
+
+    Parameters
+    ----------
+    rows : pandas.DataFrame
+        Columns dataset, reference_kind, reference, learner, diff, diff_lo, diff_hi, beats.
+    datasets : list of str
+        Columns, in order.
+    level : float
+        Coverage of the intervals (for the heading).
+
+    Returns
+    -------
+    str
+        One section per reference kind: learners as rows, datasets as columns, cells
+        "difference [interval]", marked "**better**" where the interval is below zero and
+        "worse" where it is above.
+    """
+    if rows.empty:
+        return ""
+    pct = f"{100 * level:g} %"
+    out = []
+    for kind, g in rows.groupby("reference_kind", sort=False):
+        refs = g.drop_duplicates("dataset").set_index("dataset")["reference"]
+        header = ["Learner"] + [
+            f"{DATASET_LABELS.get(d, d)} (vs {method_label(refs[d])})" if d in refs else d
+            for d in datasets
+        ]
+        body = []
+        for learner in _order(g).learner.unique():
+            sub = g[g["learner"] == learner].set_index("dataset")
+            cells = []
+            for d in datasets:
+                if d not in sub.index:
+                    cells.append("")
+                    continue
+                r = sub.loc[d]
+                cell = interval_cell(r["diff"], r["diff_lo"], r["diff_hi"], sign="+")
+                if bool(r["beats"]):
+                    cell += " **better**"
+                elif r["diff_lo"] > 0:
+                    cell += " worse"
+                cells.append(cell)
+            body.append([method_label(learner, " *")] + cells)
+        out.append(
+            f"## Test loss minus {'Euclidean' if kind == 'euclidean' else 'the ' + kind}'s, "
+            "paired over seeds\n\n"
+            f"mean difference [{pct} Student-t interval over seeds]; **better**: the whole "
+            "interval below zero\n\n" + markdown_table(header, body)
+        )
+    return "\n".join(out)
+
+
+def timing_markdown(times: pd.DataFrame, datasets: list[str]) -> str:
+    """Fit time and selection time per single query, learners as rows, datasets as columns.
+
+    Parameters
+    ----------
+    times : pandas.DataFrame
+        A :func:`summarise` table of ``fit_seconds`` and ``select_seconds``.
+    datasets : list of str
+        Columns, in order.
+
+    Returns
+    -------
+    str
+        A Markdown section (measurements of this run, not reproducible to the digit).
+    """
+    header = ["Learner"] + [DATASET_LABELS.get(d, d) for d in datasets]
+    rows = []
+    for learner in times["learner"].unique():
+        sub = times[times["learner"] == learner].set_index("dataset")
+        cells = [
+            f"{sub.at[d, 'fit_seconds_mean']:.2f} s / "
+            f"{1e3 * sub.at[d, 'select_seconds_mean']:.3f} ms"
+            if d in sub.index
+            else "n/a"
+            for d in datasets
+        ]
+        rows.append([method_label(learner, " *")] + cells)
+    return (
+        "## Fit time / selection time per single query\n\n"
+        "mean over seeds of the fit's wall time and of the median time of one "
+        "`select` call on one problem (measured on this machine)\n\n"
+        + markdown_table(header, rows)
+        + not_from_paper_note(times["learner"])
+    )
+
+
+def interval_markdown(table: pd.DataFrame, title: str, level: float, key: str = "method") -> str:
+    """Markdown of a motion table with paired bootstrap intervals over test problems.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        One row per method: ``key``, test_loss, test_loss_lo/_hi and, per reference r
+        present, diff_vs_r, diff_vs_r_lo/_hi, beats_r; optional fit_seconds and
+        select_seconds.
+    title : str
+        Section heading.
+    level : float
+        Coverage of the intervals (for the caption).
+    key : str
+        The column naming the method.
+
+    Returns
+    -------
+    str
+    """
+    refs = [r for r in ("euclidean", "constant") if f"beats_{r}" in table.columns]
+    header = ["Method", "Test loss [interval]"]
+    for r in refs:
+        header += [f"− {REFERENCE_LABELS[r]} [interval]", f"beats {REFERENCE_LABELS[r]}"]
+    has_times = {"fit_seconds", "select_seconds"} <= set(table.columns)
+    if has_times:
+        header += ["Fit (s)", "Selection per query (ms)"]
+    body = []
+    for r in table.to_dict("records"):
+        row = [
+            method_label(r[key], " *"),
+            interval_cell(r["test_loss"], r["test_loss_lo"], r["test_loss_hi"]),
+        ]
+        for ref in refs:
+            row += [
+                interval_cell(
+                    r[f"diff_vs_{ref}"], r[f"diff_vs_{ref}_lo"], r[f"diff_vs_{ref}_hi"], sign="+"
+                ),
+                "yes" if r[f"beats_{ref}"] else "",
+            ]
+        if has_times:
+            fit = r["fit_seconds"]
+            row += ["" if pd.isna(fit) else f"{fit:.2f}", f"{1e3 * r['select_seconds']:.3f}"]
+        body.append(row)
+    pct = f"{100 * level:g} %"
+    return (
+        f"## {title}\n\n{pct} paired bootstrap intervals over test problems (percentile, "
+        'the same resampled problems for every method); "beats": the whole interval of '
+        "the difference below zero\n\n"
+        + markdown_table(header, body)
+        + not_from_paper_note(table[key])
     )
 
 
@@ -319,7 +514,7 @@ def comparison_markdown(cmp: pd.DataFrame, title: str) -> str:
     ]
     rows = [
         [
-            LEARNER_LABELS.get(r.learner, r.learner),
+            method_label(r.learner, " *"),
             DATASET_LABELS.get(r.dataset, r.dataset),
             r.metric.replace("_", " "),
             fmt(r.ours_mean, r.ours_std),

@@ -18,6 +18,7 @@ from primsel.selection.covariance import (
 )
 from primsel.selection.direct import DirectGlobalSelector
 from primsel.selection.lmnn import LMNNGlobalSelector, LMNNLocalSelector
+from primsel.selection.model_selection import choose
 from primsel.selection.registry import PAPER_LEARNERS, make_selector, selector_class
 from primsel.selection.simple import EuclideanSelector, RandomSelector
 
@@ -83,6 +84,7 @@ __all__ = [
     "LocalMetricSelector",
     "PrimitiveSelector",
     "RandomSelector",
+    "choose",
     "load_learner",
     "make_learner",
     "make_selector",

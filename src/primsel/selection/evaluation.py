@@ -180,3 +180,63 @@ def fit_and_evaluate(selector, data: dict, split, train_cost_key: str = "train_c
         selector, data["train_X"], data[train_cost_key], data["test_X"], data["test_cost"]
     )
     return result, fit_seconds
+
+
+def selection_time_per_query(selector, X, repeats: int = 3) -> dict[str, float]:
+    """Measured wall time of ``selector.select`` per query, batched and one query at a time.
+
+    ``batch_s``: min over ``repeats`` of (time of ``select(X)``) / n, the throughput view;
+    ``single_*``: ``select(X[i:i+1])`` per query (what an online pipeline pays, Python call
+    overhead included): median and mean over queries of the per-query minimum over repeats.
+    One untimed call first, so lazy set-up (e.g. a k-d tree, BLAS warm-up) is not charged.
+
+    Parameters
+    ----------
+    selector : object
+        Anything with ``select(X)``, usually a fitted
+        :class:`~primsel.selection.base.PrimitiveSelector`.
+    X : (n, d) array_like
+        Queries, n >= 1.
+    repeats : int
+        Timed repetitions, >= 1.
+
+    Returns
+    -------
+    dict
+        ``n_queries`` and the times in seconds ``batch_s``, ``single_median_s``,
+        ``single_mean_s``, ``single_max_s`` (measurements, not reproducible).
+
+    Raises
+    ------
+    TypeError
+        If ``selector`` has no ``select``.
+    ValueError
+        If ``X`` is not a non-empty 2-D array or ``repeats`` not a positive integer.
+    """
+    if not hasattr(selector, "select"):
+        raise TypeError(f"selector must have a select(X) method, got {type(selector).__name__}")
+    X = np.asarray(X, dtype=np.float64)
+    if X.ndim != 2 or X.shape[0] < 1:
+        raise ValueError(f"X must be a non-empty (n, d) array, got shape {X.shape}")
+    if isinstance(repeats, bool) or not isinstance(repeats, (int, np.integer)) or repeats < 1:
+        raise ValueError(f"repeats must be a positive integer, got {repeats!r}")
+    n = X.shape[0]
+    selector.select(X[:1])
+    batch = np.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        selector.select(X)
+        batch = min(batch, (time.perf_counter() - t0) / n)
+    single = np.full(n, np.inf)
+    for _ in range(repeats):
+        for i in range(n):
+            t0 = time.perf_counter()
+            selector.select(X[i : i + 1])
+            single[i] = min(single[i], time.perf_counter() - t0)
+    return {
+        "n_queries": int(n),
+        "batch_s": float(batch),
+        "single_median_s": float(np.median(single)),
+        "single_mean_s": float(np.mean(single)),
+        "single_max_s": float(np.max(single)),
+    }

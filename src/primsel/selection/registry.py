@@ -96,6 +96,20 @@ SELECTORS: dict[str, SelectorEntry] = {
             False,
         ),
         SelectorEntry(
+            "cost_boosted",
+            "Boosted trees cost per primitive",
+            "primsel.selection.cost_predictors",
+            "BoostedCostSelector",
+            False,
+        ),
+        SelectorEntry(
+            "cost_pairwise",
+            "Boosted trees cost over (problem, primitive) pairs",
+            "primsel.selection.cost_predictors",
+            "PairwiseCostSelector",
+            False,
+        ),
+        SelectorEntry(
             "lightning",
             "Lightning-style (random candidates)",
             "primsel.extensions.collision_count",
@@ -116,6 +130,13 @@ SELECTORS: dict[str, SelectorEntry] = {
 
 #: The paper's eight learners, in its row order.
 PAPER_LEARNERS: tuple[str, ...] = tuple(n for n, e in SELECTORS.items() if e.in_paper)
+
+#: The selectors that predict the adaptation cost (not from the paper), fitted beside the
+#: paper's learners in every table: the constant choice first, then the regressions.
+PREDICTORS: tuple[str, ...] = ("constant", "cost_ridge", "cost_boosted", "cost_pairwise")
+
+#: The regressions among :data:`PREDICTORS` (a table's "best cost predictor" is one of these).
+COST_PREDICTORS: tuple[str, ...] = PREDICTORS[1:]
 
 #: Row order and labels of every table.
 LABELS: dict[str, str] = {n: e.label for n, e in SELECTORS.items()}

@@ -14,6 +14,8 @@ import math
 
 import numpy as np
 
+from primsel.extensions.intervals import paired_comparison_columns
+
 #: The row sets of :func:`online_summary` (column ``problems``).
 SUMMARY_SETS = ("all", "prmstar_solved")
 
@@ -275,7 +277,38 @@ def online_summary(
                     formula_measured_speedup=sp["speedup_measured"],
                 )
             out.append({**row, **formula})
+        out[len(out) - len(rows) :] = _with_pipeline_comparisons(
+            out[len(out) - len(rows) :], runs, keep, level=level, n_resamples=n_boot, seed=seed
+        )
     return out
+
+
+def _with_pipeline_comparisons(rows, runs, keep, **intervals) -> list[dict]:
+    """Add the paired comparisons of the pipelines' fallback rates and mean times against
+    the Euclidean and the constant choice (NaN / None for the planners)."""
+    pipes = {name: r for name, r in runs.items() if _is_pipeline(r)}
+    if not pipes:
+        return rows
+    fallback = paired_comparison_columns(
+        {n: np.asarray(r["fallback_ran"], dtype=float)[keep] for n, r in pipes.items()},
+        metric="fallback_rate",
+        diff_prefix="fallback_",
+        **intervals,
+    )
+    time = paired_comparison_columns(
+        {n: np.asarray(r["total_s"], dtype=float)[keep] for n, r in pipes.items()},
+        metric="mean_s",
+        diff_prefix="time_",
+        **intervals,
+    )
+    names = sorted({k for c in (*fallback.values(), *time.values()) for k in c})
+    return [
+        row
+        | dict.fromkeys(names, math.nan)
+        | fallback.get(row["method"], {})
+        | time.get(row["method"], {})
+        for row in rows
+    ]
 
 
 __all__ = ["SUMMARY_SETS", "online_rows", "online_summary", "speedup_interval", "summarize"]
