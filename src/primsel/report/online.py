@@ -125,7 +125,7 @@ def online_markdown(
             header,
             [
                 [
-                    method_label(r["method"]),
+                    method_label(r["method"], " *"),
                     f"{r['success_rate']:.2f}",
                     f"{r['fallback_rate']:.2f}" if _is_pipeline(r) else "-",
                     _vs_cell(r, "fallback_", "euclidean"),
@@ -208,7 +208,7 @@ def online_markdown(
                 ],
                 [
                     [
-                        method_label(r["method"]),
+                        method_label(r["method"], " *"),
                         f"{r['fallback_rate']:.2f}",
                         _fmt_s(r["formula_nominal_s"]),
                         _fmt_x(r["formula_nominal_speedup"]),
