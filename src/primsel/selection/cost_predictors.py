@@ -335,6 +335,11 @@ class BoostedCostSelector(PrimitiveSelector):
         self.models_ = _from_bytes(state["models"])
 
 
+def _edge_inputs(Xe: np.ndarray, Pe: np.ndarray) -> np.ndarray:
+    """Rows [x, p, |x - p|] of aligned problem and primitive feature rows."""
+    return np.hstack([Xe, Pe, np.abs(Xe - Pe)])
+
+
 class PairwiseCostSelector(PrimitiveSelector):
     """One gradient-boosted tree model over all (problem, primitive) edges; select the lowest.
 
@@ -407,8 +412,7 @@ class PairwiseCostSelector(PrimitiveSelector):
             Row i * k + j holds the inputs of problem i with primitive j.
         """
         n, k = X.shape[0], P.shape[0]
-        Xr, Pr = np.repeat(X, k, axis=0), np.tile(P, (n, 1))
-        return np.hstack([Xr, Pr, np.abs(Xr - Pr)])
+        return _edge_inputs(np.repeat(X, k, axis=0), np.tile(P, (n, 1)))
 
     def _fit(self, P, X, cost, split) -> None:
         from sklearn.ensemble import HistGradientBoostingRegressor
@@ -419,7 +423,7 @@ class PairwiseCostSelector(PrimitiveSelector):
             self._warn("n_no_edges_at_all", 1, "no training edge at all: the first primitive")
             self.model_ = None
             return
-        inputs = np.hstack([X[i], P[j], np.abs(X[i] - P[j])])
+        inputs = _edge_inputs(X[i], P[j])
         with _one_thread():
             self.model_ = HistGradientBoostingRegressor(**params).fit(inputs, cost[i, j])
 
