@@ -19,7 +19,8 @@ from primsel.extensions.online import (
 )
 from primsel.io import write_csv
 from primsel.motion.adaptation import AdaptParams
-from primsel.motion.collision import path_is_free
+from primsel.motion.certify import path_is_certified
+from primsel.motion.collision import densify, path_is_free
 from primsel.motion.planning import plan
 from primsel.motion.point_robot import PointDiscDomain
 from primsel.motion.problems import Problem, features
@@ -51,17 +52,18 @@ def hand_case(arm):
 def _check_paths(out, problems, arm):
     for i, p in enumerate(out["paths"]):
         if out["success"][i]:
-            assert path_is_free(p, 0.05, arm.lengths, problems[i].centres, problems[i].radii)
+            assert path_is_certified(p, arm.lengths, problems[i].centres, problems[i].radii)
         else:
             assert p is None and np.isnan(out["path_length"][i])
 
 
 def test_online_pipeline_exercises_the_fallback(hand_case, arm):
-    from primsel.motion.adaptation import failure_rates
+    from primsel.motion.adaptation import AdaptParams, failure_rates
 
     paths, problems = hand_case
-    rates, _ = failure_rates(paths, problems, [1, 1], [0, 1], n_trials=50)
-    assert np.all(rates == 1.0)  # problem 1: no primitive adapts
+    budget = AdaptParams(max_rounds=25)  # a fixed budget: the case does not follow the default
+    rates, _ = failure_rates(paths, problems, [1, 1], [0, 1], n_trials=50, params=budget)
+    assert np.all(rates == 1.0)  # problem 1: no primitive adapts within the budget
     out = run_online(
         lambda i: 0,
         problems,
@@ -72,6 +74,7 @@ def test_online_pipeline_exercises_the_fallback(hand_case, arm):
         seed=3,
         return_paths=True,
         fallback_vertices=400,  # a fixed roadmap: the outcome does not depend on machine speed
+        adapt_params=budget,
     )
     np.testing.assert_array_equal(out["problem_id"], [10, 11, 12])
     np.testing.assert_array_equal(out["adapt_success"], [True, False, False])
@@ -142,15 +145,57 @@ def test_online_on_the_tiny_library(tiny_library, arm):
         return_paths=True,
     )
     assert out["success"].shape == (4,)
-    assert np.all(out["fallback_ran"] == ~out["adapt_success"])
+    assert np.all(out["fallback_ran"] == ~out["adapt_certified"])
+    assert not np.any(out["adapt_certified"] & ~out["adapt_success"])
     _check_paths(out, problems[:4], arm)
+
+
+def _between_samples_disc(arm):
+    """A 1 cm disc on the tip mid-way between two configurations of the straight start-goal
+    path densified at e = 0.05: free at every sample, hit by the motion between them."""
+    dense = densify(np.stack([arm.start_q, arm.goal_q]), 0.05)
+    mid = 0.5 * (dense[10] + dense[11])
+    centre = arm.joint_positions(mid)[-1]
+    return Problem(centre[None, :], np.array([0.01]))
+
+
+def test_uncertified_adaptation_falls_back_and_is_counted(hand_case, arm):
+    paths, _ = hand_case
+    problem = _between_samples_disc(arm)
+    straight = paths[0]
+    assert path_is_free(straight, 0.05, arm.lengths, problem.centres, problem.radii)
+    assert not path_is_certified(straight, arm.lengths, problem.centres, problem.radii)
+    out = run_online(
+        lambda i: 0,
+        [problem],
+        None,
+        None,
+        paths,
+        arm,
+        seed=3,
+        return_paths=True,
+        fallback_vertices=400,
+    )
+    # the adaptation succeeds at e in round 0 (the sampled checks miss the disc) ...
+    assert out["adapt_success"][0] and out["adapt_rounds"][0] == 0
+    # ... but its path is not certified, so the planner runs and its path is the solution
+    assert not out["adapt_certified"][0]
+    assert out["fallback_ran"][0] and out["fallback_success"][0] and out["success"][0]
+    _check_paths(out, [problem], arm)
+    assert not np.array_equal(out["paths"][0], densify(straight, 0.05))
+    base = run_planner_baseline([problem], arm, time_limit_s=0.2)
+    rows = summarize({"prmstar": base, "pipe": out}, "prmstar")
+    assert [r["n_uncertified"] for r in rows] == [0, 1]
+    assert rows[1]["fallback_rate"] == 1.0
+    assert online_rows({"prmstar": base, "pipe": out})[1]["adapt_certified"] is False
+    assert outcomes(out)[0] == "fallback"
 
 
 def test_rrtconnect_returns_a_collision_free_path(arm):
     easy = Problem(np.array([[0.0, 0.8]]), np.array([0.15]))
     r = plan(easy, arm, seed=1, time_limit_s=60.0, planner="rrtconnect")
     assert r.solved and r.verified
-    assert path_is_free(r.path, 0.05, arm.lengths, easy.centres, easy.radii)
+    assert path_is_certified(r.path, arm.lengths, easy.centres, easy.radii)
     np.testing.assert_array_equal(r.path[0], arm.start_q)
     np.testing.assert_array_equal(r.path[-1], arm.goal_q)
     assert r.seconds < 30.0  # stopped at its first solution, long before the 60 s cap
@@ -409,7 +454,8 @@ def test_online_markdown_and_figure(tmp_path):
     table = [line for line in md.splitlines() if line.startswith("| learned |")]
     assert len(table) == 3  # all problems, PRM*-solved, formula
     assert "| 0.50 | 0.550 s | 1.82x |" in table[2]
-    assert "| PRM* from scratch | 0.75 | - | - | - | - | 1.000 s |" in md
+    assert "| PRM* from scratch | 0.75 | - | - | - | - | - | 1.000 s |" in md
+    assert "| uncertified |" in md
     # the workflow renders from the rows written to and read back from online_summary.csv
     csv = tmp_path / "online_summary.csv"
     write_csv(csv, pd.DataFrame(rows))

@@ -1,8 +1,10 @@
 """The 4-link planar arm of the motion study (paper V.B): :class:`Arm`, its planning space.
 
 An :class:`Arm` holds the link lengths, start and goal; its kinematics are
-:mod:`primsel.motion.geometry`'s and its checkers the compiled ones of
-:mod:`primsel.motion.collision`.
+:mod:`primsel.motion.geometry`'s, its configuration check the exact compiled one of
+:mod:`primsel.motion.collision` and its motion and path checks the certified ones of
+:mod:`primsel.motion.certify` (a whole straight motion proven free, not samples at a
+resolution: ``docs/certification.md``).
 """
 
 from __future__ import annotations
@@ -11,12 +13,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from primsel.motion.collision import (
-    config_collides,
-    motion_collides,
-    obstacle_tables,
-    path_is_free,
-)
+from primsel.motion.certify import motion_certified, path_is_certified
+from primsel.motion.collision import config_collides, obstacle_tables
 from primsel.motion.geometry import (
     DEFAULT_GOAL,
     DEFAULT_START,
@@ -115,33 +113,34 @@ class Arm:
         problem : Problem
             Anything with ``centres`` (m, 2) and ``radii`` (m,) of circular obstacles.
         resolution : float
-            Joint-space resolution e of the motion check.
+            Joint-space resolution e of the planning-space interface; not used: the motion
+            check is certified, not sampled.
 
         Returns
         -------
         state_free : callable
             ``state_free(s) -> bool``: True when configuration ``s`` (indexable ``s[0]`` ..
-            ``s[3]``, e.g. an OMPL state) collides with no obstacle.
+            ``s[3]``, e.g. an OMPL state) collides with no obstacle (exact).
         motion_free : callable
-            ``motion_free(s1, s2) -> bool``: True when the straight joint-space motion is
-            free at ``resolution`` (:func:`~primsel.motion.collision.motion_collides`, the points
-            of :func:`~primsel.motion.collision.densify`).
+            ``motion_free(s1, s2) -> bool``: True when the whole straight joint-space motion
+            is certified free (:func:`~primsel.motion.certify.motion_certified`: at least
+            ``MIN_CLEARANCE / 2`` from every obstacle).
         """
         tables = (self._lengths, *obstacle_tables(self._lengths, problem.centres, problem.radii))
-        res = float(resolution)
 
         def state_free(s) -> bool:
             return not config_collides(s[0], s[1], s[2], s[3], *tables)
 
         def motion_free(s1, s2) -> bool:
-            return not motion_collides(
-                s1[0], s1[1], s1[2], s1[3], s2[0], s2[1], s2[2], s2[3], res, *tables
-            )
+            # fresh arrays per call: OMPL may call from more than one thread
+            a = np.array((s1[0], s1[1], s1[2], s1[3]))
+            b = np.array((s2[0], s2[1], s2[2], s2[3]))
+            return motion_certified(a, b, *tables)
 
         return state_free, motion_free
 
     def path_is_valid(self, path: np.ndarray, problem, resolution: float) -> bool:
-        """True when ``path`` densified at ``resolution`` is free in ``problem``.
+        """True when every straight segment of ``path`` is certified free in ``problem``.
 
         Parameters
         ----------
@@ -150,14 +149,16 @@ class Arm:
         problem : Problem
             Anything with ``centres`` and ``radii`` of circular obstacles.
         resolution : float
-            Joint-space resolution e.
+            Joint-space resolution e of the planning-space interface; not used (the check
+            is certified, not sampled).
 
         Returns
         -------
         bool
-            :func:`~primsel.motion.collision.path_is_free` of the path in the problem.
+            :func:`~primsel.motion.certify.path_is_certified` of the path in the problem:
+            the test ``motion_free`` of :meth:`checkers` applies, on every segment.
         """
-        return path_is_free(path, resolution, self._lengths, problem.centres, problem.radii)
+        return path_is_certified(path, self._lengths, problem.centres, problem.radii)
 
 
 #: The study's arm (default link lengths, start and goal).

@@ -219,7 +219,8 @@ class MotionDomain(PlanningSpace, Protocol):
         -------
         object
             What :meth:`failure_rates` and :meth:`adapt_once` take as ``params``; its
-            ``resolution`` is e, the resolution of the checks.
+            ``resolution`` is e, the resolution of the adaptation's checks (planning and
+            path verification need not sample at e: the arm's are certified).
         """
 
     def failure_rates(
@@ -301,7 +302,9 @@ class MotionDomain(PlanningSpace, Protocol):
         Returns
         -------
         success : bool
-            Whether the adapted path is collision-free.
+            Whether the adapted path is collision-free by the adaptation's checks (at
+            resolution e for the arm; :meth:`path_is_valid` decides whether it is a
+            solution).
         adapted_path : numpy.ndarray
             The final dense path (m', state_dim).
         n_rounds : int

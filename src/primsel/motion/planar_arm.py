@@ -186,17 +186,18 @@ class PlanarArmDomain(DiscProblemDomain):
         problem : Problem
             The obstacles.
         resolution : float
-            Resolution e (rad per joint) of the motion checker.
+            Resolution e (rad per joint); not used (the motion check is certified).
 
         Returns
         -------
         (callable, callable)
-            ``state_free(s) -> bool`` and ``motion_free(s1, s2) -> bool``.
+            ``state_free(s) -> bool`` (exact) and ``motion_free(s1, s2) -> bool``
+            (the whole motion certified free).
         """
         return self.arm.checkers(problem, resolution)
 
     def path_is_valid(self, path: np.ndarray, problem: Problem, resolution: float) -> bool:
-        """Exact check of the path densified at ``resolution``, see :meth:`Arm.path_is_valid`.
+        """Certified check of every segment of the path, see :meth:`Arm.path_is_valid`.
 
         Parameters
         ----------
@@ -205,12 +206,13 @@ class PlanarArmDomain(DiscProblemDomain):
         problem : Problem
             The obstacles.
         resolution : float
-            Resolution e (rad per joint).
+            Resolution e (rad per joint); not used (the check is certified, not sampled).
 
         Returns
         -------
         bool
-            True when no configuration of the densified path collides.
+            True when every straight segment is certified collision-free
+            (:func:`primsel.motion.certify.path_is_certified`).
         """
         return self.arm.path_is_valid(path, problem, resolution)
 

@@ -5,8 +5,8 @@ Facts about the ``ompl`` 2.0.1 wheel (nanobind bindings) that shape this module:
 * A Python ``ob.MotionValidator`` subclass whose ``checkMotion(s1, s2)`` checks the whole edge
   in one compiled call gives far more roadmap vertices per second than a validity callback
   with OMPL's own discrete motion checking, so edges are checked by the planning space's
-  motion checker (for the arm, :func:`primsel.motion.collision.motion_collides` at the adaptation
-  resolution ``e``).
+  motion checker (for the arm, :func:`primsel.motion.certify.motion_certified`: the whole
+  straight motion proven free, not samples at a resolution; ``docs/certification.md``).
 * Every OMPL object is created inside :func:`plan` and only numpy arrays leave it
   (nanobind prints "leaked ..." at exit otherwise); states allocated from Python are never
   freed; states are read as ``s[0] .. s[dim - 1]``.
@@ -19,9 +19,10 @@ Facts about the ``ompl`` 2.0.1 wheel (nanobind bindings) that shape this module:
   under an always-terminating condition; we accept it only when it reaches the goal exactly).
   That mode is exactly repeatable; ``termination='time'`` (the paper's) is not.
 
-Every returned path is verified with the planning space's own path check at ``e``; a path
-that fails (possible only after simplification) falls back to the unsimplified roadmap path,
-and if that fails too the problem counts as unsolved.
+Every returned path is verified with the planning space's own path check
+(``path_is_valid``: every segment passes the test its motion checker applies; for the arm,
+certified); a path that fails (possible only after simplification) falls back to the
+unsimplified roadmap path, and if that fails too the problem counts as unsolved.
 
 The robot enters only through a :class:`PlanningSpace` (state dimension and bounds, start
 and goal, checkers, path verification): the :class:`~primsel.motion.arm.Arm` is one, and
@@ -38,11 +39,15 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
-#: Default joint-space resolution e: 0.05 rad = 2.9 degrees, below the 5 degree perturbation
-#: std so a perturbed configuration is always re-densified. Between neighbouring checked
-#: configurations every joint turns by at most e, and joint j moves the tip by at most e times
-#: the arm's length beyond it, so the tip of the study's arm moves at most
-#: e x (1.0 + 0.75 + 0.5 + 0.25) m = 2.5 e = 12.5 cm per step.
+#: Default joint-space resolution e of the adaptation's collision checks (paper V.B):
+#: 0.05 rad = 2.9 degrees, below the 5 degree perturbation std so a perturbed configuration
+#: is always re-densified. Between neighbouring checked configurations every joint turns by
+#: at most e, and joint j moves the tip by at most e times the arm's length beyond it, so the
+#: tip of the study's arm moves up to e x (1.0 + 0.75 + 0.5 + 0.25) m = 2.5 e = 12.5 cm per
+#: step, more than the smallest obstacle: that is why the arm's planner motion checks and
+#: path verification are certified (:mod:`primsel.motion.certify`) instead of sampled at e.
+#: Here ``resolution`` is handed to the planning space, which may ignore it (the arm and
+#: the point robot do).
 DEFAULT_RESOLUTION = 0.05
 
 #: planners :func:`plan` can run
@@ -82,8 +87,9 @@ class PlanningSpace(Protocol):
         problem : object
             A problem of this space.
         resolution : float
-            Resolution e at which ``motion_free`` samples a straight motion (a space with
-            exact motion checks, such as the point robot, ignores it).
+            Resolution e, for a space whose ``motion_free`` samples a straight motion; a
+            space with exact or certified motion checks (the point robot, the arm)
+            ignores it.
 
         Returns
         -------
@@ -102,7 +108,7 @@ class PlanningSpace(Protocol):
         problem : object
             A problem of this space.
         resolution : float
-            Resolution e of the check, as for :meth:`checkers`.
+            Resolution e, as for :meth:`checkers`.
 
         Returns
         -------
@@ -118,7 +124,8 @@ class PlanResult:
     ``path`` is the (m, dim) waypoint path (None when unsolved); ``cost`` its length in the
     state space;
     ``vertices`` the roadmap size; ``seconds`` the wall time in OMPL; ``verified`` whether the
-    path passed the exact check at ``e``; ``repaired`` whether simplification had to be dropped.
+    path passed the space's ``path_is_valid`` (for the arm: certified); ``repaired`` whether
+    simplification had to be dropped.
     """
 
     path: np.ndarray | None
@@ -190,7 +197,8 @@ def plan(
     n_vertices : int
         Roadmap size for ``"vertices"`` (>= 3).
     resolution : float
-        Resolution e of the motion checker and of the path verification.
+        Resolution e handed to the space's motion checker and path verification (the arm's
+        are certified and ignore it).
     simplify : bool
         Apply OMPL's vertex reduction and shortcutting (all new edges go through the same
         motion validator), then verify.

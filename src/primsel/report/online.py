@@ -46,6 +46,15 @@ def _speedup_cell(row: dict, reference: str) -> str:
     return _fmt_x(row.get(key, math.nan), row.get(key + "_lo"), row.get(key + "_hi"))
 
 
+def _uncertified_cell(r: dict) -> str:
+    """The count of adapted paths that passed at e but were not certified; ``-`` for a
+    planner or a summary without the column."""
+    value = r.get("n_uncertified")
+    if not _is_pipeline(r) or value is None or value != value:
+        return "-"
+    return str(int(float(value)))
+
+
 def _vs_cell(r: dict, prefix: str, ref: str) -> str:
     """A paired difference against ``ref`` with its interval; ``-`` where there is none."""
     key = f"{prefix}diff_vs_{ref}"
@@ -108,6 +117,7 @@ def online_markdown(
         "Method",
         "success",
         "fallback rate",
+        "uncertified",
         f"fallback − Euclidean [{pct}]",
         f"fallback − constant [{pct}]",
         "selection (median)",
@@ -128,6 +138,7 @@ def online_markdown(
                     method_label(r["method"], " *"),
                     f"{r['success_rate']:.2f}",
                     f"{r['fallback_rate']:.2f}" if _is_pipeline(r) else "-",
+                    _uncertified_cell(r),
                     _vs_cell(r, "fallback_", "euclidean"),
                     _vs_cell(r, "fallback_", "constant"),
                     _fmt_s(r["select_median_s"]) if _is_pipeline(r) else "-",
@@ -157,7 +168,10 @@ def online_markdown(
         "paired difference of fallback rates with that selector's pipeline, **beats** where "
         "the whole interval is below zero. Speedup: ratio of mean times, in brackets "
         f"a {pct} paired bootstrap interval over problems. Path / PRM*: median over the "
-        "problems both solved of the path length over PRM*'s.\n",
+        "problems both solved of the path length over PRM*'s. Uncertified: adapted paths "
+        "that passed the adaptation's checks at resolution e but whose motions could not "
+        "be certified collision-free; they fell back to PRM* (counted in the fallback "
+        "rate).\n",
         f"### All {n} problems\n",
         measured(every),
     ]
@@ -253,7 +267,10 @@ def outcomes(run: dict) -> np.ndarray:
     """
     success = np.asarray(run["success"], dtype=bool)
     if "adapt_success" in run:
-        ok = np.where(np.asarray(run["adapt_success"], dtype=bool), "adapted", "fallback")
+        adapted = np.asarray(run["adapt_success"], dtype=bool)
+        if "adapt_certified" in run:  # an uncertified adaptation fell back
+            adapted = adapted & np.asarray(run["adapt_certified"], dtype=bool)
+        ok = np.where(adapted, "adapted", "fallback")
     else:
         ok = np.full(success.shape, "planned")
     return np.where(success, ok, "failed")

@@ -21,8 +21,15 @@ Readings and choices:
   collisions of the planar arm and refuse other domains.
 * Planners: :func:`primsel.motion.planning.plan` with ``planner="prmstar"`` (for
   ``plan_time_s``, or to a fixed roadmap size) or ``planner="rrtconnect"`` (stopped at the
-  first solution, ``time_limit_s`` only a cap); both simplify and verify the path exactly
-  at e.
+  first solution, ``time_limit_s`` only a cap); both simplify and verify the path with the
+  domain's ``path_is_valid`` (for the arm: every motion certified free).
+* Certification of an adaptation: the adaptation decides success with checks at its
+  resolution e (the paper's semantics, which the failure-rate costs keep). An adapted path
+  is returned as a solution only when it also passes ``domain.path_is_valid`` (for the arm
+  every dense motion certified free, :mod:`primsel.motion.certify`); one that passed at e
+  but is not certified falls back to planning like a failed adaptation and is counted
+  (``adapt_certified`` False with ``adapt_success`` True). Its time is part of
+  ``adapt_s``.
 
 Every OMPL object stays inside :func:`~primsel.motion.planning.plan`; only numpy arrays and
 dicts leave.
@@ -275,8 +282,8 @@ def run_online(
     trial : int
         The adaptation trial's index in that stream.
     warmup : bool
-        Call ``select(0)``, one adaptation in ``domain.empty_problem()`` and the fallback
-        planner once, untimed, before the loop.
+        Call ``select(0)``, one adaptation and one path check in
+        ``domain.empty_problem()`` and the fallback planner once, untimed, before the loop.
     return_paths : bool
         Also return the final paths.
     progress : callable, optional
@@ -289,8 +296,11 @@ def run_online(
     Returns
     -------
     dict of (n,) arrays
-        ``problem_id``, ``selected``, ``select_s``, ``adapt_s``, ``adapt_success``,
-        ``adapt_rounds``, ``adapt_checks``, ``fallback_ran``, ``fallback_success``,
+        ``problem_id``, ``selected``, ``select_s``, ``adapt_s`` (the adaptation and the
+        check of its path), ``adapt_success`` (the adaptation succeeded at e),
+        ``adapt_certified`` (and its path passed ``domain.path_is_valid``: only then is it
+        the solution), ``adapt_rounds``, ``adapt_checks``, ``fallback_ran``,
+        ``fallback_success``,
         ``fallback_s`` (wall time of the planner call, 0 when it did not run),
         ``fallback_solve_s`` (time inside OMPL's solve), ``total_s`` (sum of the stages),
         ``success`` (a verified path came out), ``path_length`` (state-space length of the
@@ -326,9 +336,10 @@ def run_online(
         some = next((p for p in paths if p is not None), None)
         if some is None:
             raise ValueError("every library path is None")
+        empty = domain.empty_problem()
         domain.adapt_once(
             some,
-            domain.empty_problem(),
+            empty,
             seed=0,
             stream=stream,
             problem_id=0,
@@ -336,6 +347,7 @@ def run_online(
             trial=0,
             params=adapt_params,
         )
+        domain.path_is_valid(some, empty, res)
         if fallback is not None:
             _warm_planner(fallback, domain, res)
 
@@ -345,6 +357,7 @@ def run_online(
         "select_s": np.zeros(n),
         "adapt_s": np.zeros(n),
         "adapt_success": np.zeros(n, dtype=bool),
+        "adapt_certified": np.zeros(n, dtype=bool),
         "adapt_rounds": np.zeros(n, dtype=np.int64),
         "adapt_checks": np.zeros(n, dtype=np.int64),
         "fallback_ran": np.zeros(n, dtype=bool),
@@ -374,14 +387,17 @@ def run_online(
             trial=trial,
             params=adapt_params,
         )
+        # success at e is the paper's; a solution must also pass the domain's path check
+        certified = bool(ok) and bool(domain.path_is_valid(adapted, problem, res))
         t2 = time.perf_counter()
         out["selected"][i] = j
         out["select_s"][i] = t1 - t0
         out["adapt_s"][i] = t2 - t1
         out["adapt_success"][i] = ok
+        out["adapt_certified"][i] = certified
         out["adapt_rounds"][i] = rounds
         out["adapt_checks"][i] = checks
-        if ok:
+        if certified:
             out["success"][i] = True
             out["path_length"][i] = path_length(adapted)
             final[i] = adapted

@@ -40,7 +40,9 @@ def summarize(
     -------
     list of dict
         One per method, in the order of ``runs``: ``method``, ``n_problems``,
-        ``success_rate``, ``fallback_rate`` (0 for a planner), ``mean_s``, ``median_s``,
+        ``success_rate``, ``fallback_rate`` (0 for a planner), ``n_uncertified`` (adapted
+        paths that passed at e but were not certified, so fell back; 0 for a planner),
+        ``mean_s``, ``median_s``,
         ``p10_s``, ``p90_s`` (time per problem), ``speedup_vs_<reference>`` (ratio of mean
         times), ``path_ratio_median`` / ``path_ratio_mean`` (path length over the
         reference's on the problems both solved; NaN if none).
@@ -67,6 +69,7 @@ def summarize(
                 "fallback_rate": float(r["fallback_ran"][keep].mean())
                 if "fallback_ran" in r
                 else 0.0,
+                "n_uncertified": int(_uncertified(r)[keep].sum()),
                 "mean_s": float(t.mean()),
                 "median_s": float(np.median(t)),
                 "p10_s": float(np.quantile(t, 0.1)),
@@ -77,6 +80,17 @@ def summarize(
             }
         )
     return rows
+
+
+def _uncertified(run: dict) -> np.ndarray:
+    """(n,) bool: the adaptation succeeded at e but its path was not certified (False for
+    a planner and for a run without the ``adapt_certified`` column)."""
+    n = run["total_s"].shape[0]
+    if "adapt_success" not in run or "adapt_certified" not in run:
+        return np.zeros(n, dtype=bool)
+    return np.asarray(run["adapt_success"], dtype=bool) & ~np.asarray(
+        run["adapt_certified"], dtype=bool
+    )
 
 
 def _is_pipeline(run: dict) -> bool:
@@ -108,10 +122,11 @@ def online_rows(runs: dict[str, dict[str, np.ndarray]], reference: str = "prmsta
     -------
     list of dict
         Columns ``method``, ``problem_id``, ``selected``, ``select_s``, ``adapt_s``,
-        ``adapt_success``, ``fallback_ran``, ``fallback_success`` (None for a from-scratch
-        planner, which has no such stages), ``total_s``, ``success``, ``path_length`` (NaN
-        without a path) and ``path_ratio_vs_<reference>``: path length over the
-        reference's on the same problem, NaN unless both solved it.
+        ``adapt_success``, ``adapt_certified``, ``fallback_ran``, ``fallback_success``
+        (None for a from-scratch planner, which has no such stages), ``total_s``,
+        ``success``, ``path_length`` (NaN without a path) and
+        ``path_ratio_vs_<reference>``: path length over the reference's on the same
+        problem, NaN unless both solved it.
     """
     ids = _same_problems(runs, reference)
     ref = runs[reference]
@@ -129,6 +144,9 @@ def online_rows(runs: dict[str, dict[str, np.ndarray]], reference: str = "prmsta
                     "select_s": float(r["select_s"][i]) if pipe else None,
                     "adapt_s": float(r["adapt_s"][i]) if pipe else None,
                     "adapt_success": bool(r["adapt_success"][i]) if pipe else None,
+                    "adapt_certified": bool(r["adapt_certified"][i])
+                    if pipe and "adapt_certified" in r
+                    else None,
                     "fallback_ran": bool(r["fallback_ran"][i]) if pipe else None,
                     "fallback_success": bool(r["fallback_success"][i]) if pipe else None,
                     "total_s": float(r["total_s"][i]),
