@@ -160,10 +160,10 @@ sweeps:
 motion_sweeps:
   adapt_budget:
     param: max_rounds
-    values: [10, 25, 100]
-    n_train: 100
-    n_test: 50
-    learners: [euclidean, kissme_local, lmnn_local]
+    values: [25, 50, 100]   # below, at and above the default budget
+    n_train: 200
+    n_test: 200
+    learners: [random, euclidean, constant, kissme_local, lmnn_local, cost_ridge, cost_pairwise]
 
 # Motion study (paper V.B, Table III, Figure 2, the speedup).
 motion:
@@ -182,23 +182,37 @@ motion:
     max_radius: 0.25
     grid: 10                # feature grid: grid x grid vertices (d = 100)
   pools:
-    library: 100            # primitives in the library (first solved candidates, in id order)
-    library_candidates: 240 # candidates planned: the pool holds the first solved ones, enough
-                            # for the largest library of motion.scaling (>= its sizes)
+    library: 100            # primitives in the library (first solved distinct, in id order)
+    library_candidates: 360 # candidates planned: the pool holds the first solved ones, enough
+                            # for the largest library of motion.scaling (>= its sizes); about
+                            # a third of the candidates leave the straight start-goal motion
+                            # free and so all get that one path (skipped as repeats)
+    distinct_paths: true    # true: a candidate whose path repeats one already in the pool
+                            # (same waypoint count, every joint within 1e-9 rad:
+                            # primsel.motion.study.PATH_TOLERANCE) is skipped and counted
+                            # (n_duplicates); false: the paper's first solved candidates
     train: 500
     test: 500
   planning:
-    termination: time       # time: the paper's PRM* cutoff; vertices: exact, repeatable
+    termination: vertices   # vertices (default): a fixed roadmap size, exact and repeatable;
+                            # time: the paper-literal 1 s PRM* cutoff (time_limit_s), which
+                            # depends on the machine and its load
     time_limit_s: 1.0
-    n_vertices: 2000        # roadmap size for termination: vertices
-    simplify: true          # OMPL vertex reduction + shortcutting, then our exact check
+    n_vertices: 8000        # roadmap size for termination: vertices: the calibrated equivalent
+                            # of the paper's 1 s (PRM* with the certified validator reached
+                            # 8,639 vertices in 1 s on average, 5,041-11,935, over 5 problems
+                            # on the 2-core reference machine: benchmarks/bench_planning.py)
+    simplify: true          # OMPL vertex reduction + shortcutting, then the certified check
     shards: 4               # parallel planning jobs
   adapt:
     resolution: 0.05        # e, rad per joint between neighbouring configurations
     sigma_deg: 5.0          # perturbation std per joint (paper: 5 degrees)
     taper: 20               # neighbours each side receiving a cosine-tapered displacement
     merge_gap: 20           # colliding ranges closer than this share one displacement
-    max_rounds: 25          # deterministic round budget per trial (calibration: README)
+    max_rounds: 50          # deterministic round budget per trial: the largest that keeps the
+                            # default run within 30 minutes on 2 cores; the paper's 0.1 s is
+                            # about 200 rounds of a straightforward implementation (the
+                            # adaptation report calibrates it; docs/motion.md, "The round budget")
     length_cap: 4.0         # a trial whose dense path grows beyond this x its length fails
     time_limit_s: null      # opt-in wall-clock cutoff per trial (paper: 0.1 s); null = off
     n_trials: 100           # trials per (primitive, problem) pair: cost = failure rate

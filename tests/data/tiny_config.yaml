@@ -52,7 +52,10 @@ motion:
     start: [0.7853981633974483, -0.7853981633974483, 0.0, 0.0]
     goal: [2.356194490192345, 0.7853981633974483, 0.0, 0.0]
   problems: {min_obstacles: 1, max_obstacles: 6, box: 1.2, min_radius: 0.05, max_radius: 0.25, grid: 10}
-  pools: {library: 5, library_candidates: 10, train: 8, test: 10}
+  # distinct paths (the default): the pool of 7 (scaling.sizes) distinct paths needs the
+  # first 14 candidates (7 of them repeat the straight start-goal path); 18 leave a margin
+  pools: {library: 5, library_candidates: 18, train: 8, test: 10, distinct_paths: true}
+  # termination: vertices, the default planning mode (config.yaml), exactly repeatable
   planning: {termination: vertices, time_limit_s: 1.0, n_vertices: 400, simplify: true, shards: 2}
   adapt: {resolution: 0.05, sigma_deg: 5.0, taper: 20, merge_gap: 20, max_rounds: 10, length_cap: 4.0, time_limit_s: null, n_trials: 10, shards: 2}
   edges_per_problem: 3

@@ -113,7 +113,10 @@ def test_reference_does_not_import_the_kernel():
 def test_rates_do_not_depend_on_sharding_or_threads(tiny_library):
     paths, problems = tiny_library
     prob, prim = _all_pairs(len(problems), len(paths))
-    full, _ = failure_rates(paths, problems, prob, prim, n_trials=8, params=FAST)
+    full, st = failure_rates(paths, problems, prob, prim, n_trials=8, params=FAST)
+    # the comparison covers pairs whose rate the random trials decide (0 < rate < 1)
+    graded = st["colliding"] & (full > 0) & (full < 1)
+    assert graded.sum() >= 3, full
     order = np.random.default_rng(0).permutation(prob.size)
     shards = np.array_split(order, 3)
     merged = np.empty_like(full)
@@ -122,6 +125,9 @@ def test_rates_do_not_depend_on_sharding_or_threads(tiny_library):
             paths, problems, prob[idx], prim[idx], n_trials=8, params=FAST
         )
     np.testing.assert_array_equal(full, merged)
+    k = np.flatnonzero(graded)[0]  # a graded pair in a shard of its own
+    alone, _ = failure_rates(paths, problems, prob[[k]], prim[[k]], n_trials=8, params=FAST)
+    assert alone[0] == full[k]
     before = numba.get_num_threads()
     try:
         numba.set_num_threads(1)

@@ -1,6 +1,7 @@
 import numpy as np
 import pytest
 
+from primsel.motion.certify import path_is_certified
 from primsel.motion.collision import path_is_free
 from primsel.motion.planning import DEFAULT_RESOLUTION, plan
 
@@ -14,6 +15,7 @@ def test_plan_easy_problem_time_mode(arm, blocking_problem):
     assert path_is_free(
         r.path, DEFAULT_RESOLUTION, arm.lengths, blocking_problem.centres, blocking_problem.radii
     )
+    assert path_is_certified(r.path, arm.lengths, blocking_problem.centres, blocking_problem.radii)
     assert r.cost > np.linalg.norm(arm.goal_q - arm.start_q)  # must detour
 
 
@@ -25,12 +27,20 @@ def test_plan_vertices_mode_is_repeatable(arm, blocking_problem):
     assert path_is_free(
         a.path, DEFAULT_RESOLUTION, arm.lengths, blocking_problem.centres, blocking_problem.radii
     )
+    assert path_is_certified(a.path, arm.lengths, blocking_problem.centres, blocking_problem.radii)
 
 
 def test_unsolvable_problem_returns_none(arm, base_blocker):
     r = plan(base_blocker, arm, seed=0, termination="vertices", n_vertices=300)
     assert not r.solved and r.path is None and np.isnan(r.cost)
     assert r.status == "unsolved"
+
+
+def test_unsolvable_problem_is_rejected_in_time_mode(arm, base_blocker):
+    """The paper's 1 s mode: the roadmap never reaches the goal, so nothing is returned."""
+    r = plan(base_blocker, arm, seed=0, termination="time", time_limit_s=0.2)
+    assert not r.solved and not r.verified and r.path is None and np.isnan(r.cost)
+    assert r.status == "unsolved" and r.vertices > 10 and r.seconds >= 0.1
 
 
 def test_plan_validates_arguments(arm, blocking_problem):

@@ -43,7 +43,7 @@ def point_study(tmp_path_factory):
     m = cfg["motion"]
     m["domain"] = "point_disc"
     m["point_disc"] = {"start": START, "goal": GOAL, "sigma": 0.08, "taper": 3}
-    m["pools"].update(library=4, library_candidates=6, train=6, test=6)
+    m["pools"].update(library=4, library_candidates=10, train=6, test=6)
     m["scaling"]["sizes"] = [3, 4]
     m["online"]["n_problems"] = 4
     m["figure2"]["problem"] = 1

@@ -357,10 +357,19 @@ def test_editing_a_learner_module_reruns_exactly_its_jobs(built):
 
 
 def test_two_clean_runs_give_identical_outputs(built, tmp_path):
-    """A second clean run, on 1 core instead of 2: identical tables, data and models."""
+    """A second clean run, on 1 core instead of 2: identical tables, data and models.
+
+    The tiny config plans in the default mode (``termination: vertices``, as config.yaml):
+    every result file but the measurements (``TIMING_FILES``) is byte-identical, the
+    planning shards, the pool and the library included.
+    """
+    default = yaml.safe_load((REPO / "config.yaml").read_text())["motion"]["planning"]
+    assert TINY["motion"]["planning"]["termination"] == default["termination"] == "vertices"
     work = make_workdir(tmp_path, copy.deepcopy(TINY))
     run_snakemake(work, "--cores", "1")
     assert compare_outputs(built, work) > 100
+    motion = [f"results/motion/seed0/{n}" for n in ("plan/shard0.npz", "pool.npz", "library.npz")]
+    assert compare_outputs(built, work, only=motion) == 3  # none counts as a measurement
 
 
 def test_baseline_rows_recomputed_from_saved_arrays(built):

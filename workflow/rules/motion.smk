@@ -81,6 +81,7 @@ rule motion_library:
         domain=MOTION_ROBOT,
         n_library=MOTION["pools"]["library"],
         n_pool=MOTION_POOL_SIZE,
+        distinct_paths=MOTION["pools"]["distinct_paths"],
         resolution=MOTION["adapt"]["resolution"],
     script:
         "../scripts/motion_library.py"

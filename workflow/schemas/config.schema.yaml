@@ -205,6 +205,10 @@ properties:
         properties:
           library: {type: integer, minimum: 2}
           library_candidates: {type: integer, minimum: 2}
+          distinct_paths:
+            type: boolean
+            default: true
+            description: "true: the pool (and so the library) holds only distinct paths: a solved candidate whose path repeats one already in it (same waypoint count, every coordinate within primsel.motion.study.PATH_TOLERANCE = 1e-9 rad) is skipped and counted (n_duplicates in planning_summary.json); false: the paper's first solved candidates, repeats kept"
           train: {$ref: "#/$defs/positive_int"}
           test: {$ref: "#/$defs/positive_int"}
       planning:

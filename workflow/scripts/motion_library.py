@@ -1,5 +1,8 @@
 """Gather the planning shards: the pool is the first solved candidates in id order.
 
+With ``motion.pools.distinct_paths`` (the default) a candidate whose path repeats one
+already in the pool is skipped (``n_duplicates`` in the summary counts them).
+
 The main study's library is the pool's first ``n_library`` primitives; the library-size
 scaling takes other prefixes of the same pool.
 """
@@ -21,6 +24,7 @@ pool, summary, timing = build_library(
     make_domain(p.domain),
     p.resolution,
     timings=[read_json(f) for f in snakemake.input.timings],
+    distinct_paths=p.distinct_paths,
 )
 summary["pool_size"] = summary["library_size"]
 summary["library_size"] = int(p.n_library)

@@ -3,9 +3,10 @@
 This module samples the problem pools, plans the library and cuts it to size; the costs of
 (problem, primitive) pairs and the study's data file are made in :mod:`primsel.motion.costs`.
 
-Pools: ``library`` candidates (planned; the first ``n_library`` solved, in id order, form
-the library), ``train`` and ``test`` problems.  Every draw is keyed by (seed, pool, id) and
-every plan by (seed, "plan", candidate id), so shard and core counts never change a number.
+Pools: ``library`` candidates (planned; the first ``n_library`` solved ones with distinct
+paths, in id order, form the library), ``train`` and ``test`` problems.  Every draw is
+keyed by (seed, pool, id) and every plan by (seed, "plan", candidate id), so shard and core
+counts never change a number.
 
 The robot is a :class:`~primsel.motion.domain.MotionDomain` (``motion.domain``, made by
 :func:`~primsel.motion.domain.make_domain`); these functions use nothing else of it.
@@ -129,6 +130,12 @@ def shard_ranges(n: int, n_shards: int) -> list[range]:
 
 STATUS_CODES = {"solved": 0, "unsolved": 1, "invalid start or goal": 2, "failed verification": 3}
 
+#: Two stored paths are the same primitive when they have the same number of waypoints and
+#: no coordinate of any waypoint differs by more than this (rad for the arm). PRM* with
+#: simplification returns exactly the start-goal segment whenever that motion is free, so
+#: many candidates share one path bit for bit: the tolerance only absorbs rounding.
+PATH_TOLERANCE = 1e-9
+
 
 def plan_shard(
     problems: Sequence,
@@ -202,6 +209,73 @@ def plan_shard(
     }, timing
 
 
+def same_path(a: np.ndarray, b: np.ndarray, tol: float = PATH_TOLERANCE) -> bool:
+    """True when two waypoint paths are the same primitive (:data:`PATH_TOLERANCE`).
+
+    Parameters
+    ----------
+    a, b : numpy.ndarray
+        Waypoint paths (m, dim).
+    tol : float
+        Largest absolute difference of a coordinate of two matching waypoints.
+
+    Returns
+    -------
+    bool
+        Same shape and every coordinate within ``tol``.
+    """
+    a, b = np.asarray(a), np.asarray(b)
+    return a.shape == b.shape and bool(np.max(np.abs(a - b), initial=0.0) <= tol)
+
+
+def first_distinct(
+    paths: Sequence[np.ndarray | None],
+    solved: np.ndarray,
+    n: int,
+    distinct: bool = True,
+    tol: float = PATH_TOLERANCE,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The first ``n`` solved candidates in id order, skipping repeated paths.
+
+    Parameters
+    ----------
+    paths : sequence of numpy.ndarray or None
+        Candidate i's stored path (None when unsolved).
+    solved : numpy.ndarray
+        Bool (n_candidates,).
+    n : int
+        Candidates to choose.
+    distinct : bool
+        Skip a solved candidate whose path equals (:func:`same_path`) one chosen before it;
+        False keeps it (the paper's first solved candidates).
+    tol : float
+        Tolerance of :func:`same_path`.
+
+    Returns
+    -------
+    chosen : numpy.ndarray
+        Ids of the chosen candidates, increasing (fewer than ``n`` when too few qualify).
+    duplicate : numpy.ndarray
+        Bool (n_candidates,): solved candidates, up to the last one chosen, whose path
+        repeats an earlier chosen path (skipped when ``distinct``, else chosen too).
+    """
+    chosen: list[int] = []
+    duplicate = np.zeros(len(paths), dtype=bool)
+    by_length: dict[int, list[np.ndarray]] = {}  # chosen paths by number of waypoints
+    for i in np.flatnonzero(solved):
+        if len(chosen) == n:
+            break
+        path = np.asarray(paths[i])
+        same_length = by_length.setdefault(path.shape[0], [])
+        duplicate[i] = any(same_path(path, q, tol) for q in same_length)
+        if duplicate[i] and distinct:
+            continue
+        if not duplicate[i]:
+            same_length.append(path)
+        chosen.append(int(i))
+    return np.asarray(chosen, dtype=np.int64), duplicate
+
+
 def build_library(
     shards: Sequence[dict],
     problems_arrays: dict,
@@ -209,8 +283,12 @@ def build_library(
     domain: MotionDomain,
     resolution: float,
     timings: Sequence[dict] = (),
+    distinct_paths: bool = True,
 ) -> tuple[dict, dict, dict]:
-    """The first ``n_library`` solved candidates (in id order).
+    """The first ``n_library`` solved candidates with distinct paths (in id order).
+
+    A solved candidate whose path equals one already chosen (:func:`same_path`, within
+    :data:`PATH_TOLERANCE`) is skipped and counted, unless ``distinct_paths`` is False.
 
     Parameters
     ----------
@@ -226,15 +304,25 @@ def build_library(
         Resolution e of the verification.
     timings : sequence of dict
         The shards' timing records.
+    distinct_paths : bool
+        Skip repeated paths (``motion.pools.distinct_paths``); False: the paper's first
+        solved candidates, repeats kept.
 
     Returns
     -------
     library : dict
         ``candidate_ids``, ``X``, ``problem_{key}`` (packed problems), packed paths.
     summary : dict
-        Counts of the planning outcomes.
+        Counts of the planning outcomes; ``n_unsolved_discarded`` and ``n_duplicates``
+        count the unsolved and the repeated candidates up to the last one chosen.
     timing : dict
         Mean planning wall times (apart: they differ between runs).
+
+    Raises
+    ------
+    ValueError
+        If the shards do not cover the candidates exactly once, or fewer than
+        ``n_library`` candidates qualify.
     """
     domain = as_domain(domain)
     ids = np.concatenate([s["ids"] for s in shards])
@@ -249,11 +337,13 @@ def build_library(
         k: np.concatenate([s[k] for s in shards])[order]
         for k in ("cost", "vertices", "repaired", "status")
     }
-    chosen = np.flatnonzero(solved)[:n_library]
+    chosen, duplicate = first_distinct(paths, solved, n_library, distinct_paths)
     if chosen.size < n_library:
+        dup = f", {int(duplicate.sum())} skipped as repeated paths" if distinct_paths else ""
         raise ValueError(
-            f"only {chosen.size} of {ids.size} candidate problems were solved, but the library "
-            f"needs {n_library}: raise motion.pools.library_candidates or the planning time"
+            f"only {chosen.size} of {ids.size} candidate problems qualify ({int(solved.sum())} "
+            f"solved{dup}), but {n_library} are needed: raise "
+            "motion.pools.library_candidates (or the planning effort)"
         )
     candidates = pool_problems(problems_arrays, "library", domain)
     lib_problems = [candidates[i] for i in chosen]
@@ -274,6 +364,8 @@ def build_library(
         "n_candidates_considered": int(chosen[-1]) + 1,
         "n_solved": int(solved.sum()),
         "n_unsolved_discarded": int((~solved[considered]).sum()),
+        "distinct_paths": bool(distinct_paths),
+        "n_duplicates": int(duplicate[considered].sum()),
         "status_counts": {
             status_names[c]: int((cols["status"] == c).sum()) for c in np.unique(cols["status"])
         },

@@ -262,3 +262,28 @@ __all__ = [
     "scaling_markdown",
     "topk_markdown",
 ]
+
+
+def sweep_ordering_markdown(table: pd.DataFrame) -> str:
+    """A sweep's selectors ranked by mean test loss at every value, side by side.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        ``sweeps/<name>/table.csv``: ``param``, ``learner``, ``value``, ``test_loss_mean``.
+
+    Returns
+    -------
+    str
+        A Markdown table: one row per rank, one column per value, each cell a selector and
+        its loss (ties broken by name), so a change of the ordering is read across a row.
+    """
+    param = str(table["param"].iloc[0])
+    values = sorted(table["value"].unique())
+    columns = []
+    for v in values:
+        at = table[table["value"] == v].sort_values(["test_loss_mean", "learner"], kind="stable")
+        columns.append([f"{_label(r.learner)} {r.test_loss_mean:.3f}" for r in at.itertuples()])
+    n = max(len(c) for c in columns)
+    rows = [[str(i + 1), *[c[i] if i < len(c) else "" for c in columns]] for i in range(n)]
+    return markdown_table(["Rank", *[f"{param} = {v:g}" for v in values]], rows)

@@ -1,9 +1,8 @@
 """The results summary: one Markdown page built from the tables of a run.
 
-Every number on the page is read from the data files passed in (the run's CSV and JSON
-tables and the paper's published values); nothing is computed beyond means over seeds,
-pivots and counts, and nothing is typed in by hand. Links are relative to ``results/``,
-where the page is written.
+Every number on the page is read from the run's CSV and JSON tables and the paper's published
+values; nothing is computed beyond means over seeds, pivots, counts and rankings, and nothing
+is typed in by hand. Links are relative to ``results/``, where the page is written.
 """
 
 from __future__ import annotations
@@ -18,6 +17,8 @@ from primsel.report.conclusions import (
     scaling_conclusions,
     synthetic_conclusions,
 )
+from primsel.report.extensions import sweep_ordering_markdown
+from primsel.report.planning import library_statement
 from primsel.report.tables import (
     DATASET_LABELS,
     PLANNER_LABELS,
@@ -250,10 +251,7 @@ def _runs_statement(motion_runs: dict) -> str:
     for seed, r in sorted(motion_runs.items()):
         p, tr, te = r["planning"], r["costs"]["train"], r["costs"]["test"]
         lines.append(
-            f"- Seed {seed}: a library of {p['library_size']} primitives (PRM* solved "
-            f"{p['n_solved']} of {p['n_candidates_planned']} planned candidates, "
-            f"{p['vertices_mean']:.0f} roadmap vertices and path length "
-            f"{p['path_cost_mean']:.3f} on average); {tr['n_problems']} training problems "
+            f"- Seed {seed}: {library_statement(p)}; {tr['n_problems']} training problems "
             f"({tr['n_pairs']} pairs) and {te['n_problems']} test problems ({te['n_pairs']} "
             f"pairs); mean failure rate {_num(tr['mean_rate'])} (train), "
             f"{_num(te['mean_rate'])} (test); {te['colliding_fraction']:.0%} of the test pairs "
@@ -482,7 +480,9 @@ def _sweeps_section(run: RunTables) -> str:
                 f"### `{s.name}`: {param} on {s.on}",
                 f"Average test loss as {param} varies, mean ± std over {n} seed(s).",
                 [f"sweeps/{s.name}/table.csv", f"sweeps/{s.name}/plot.png"],
-                markdown_table(["Learner", *[f"{param} = {v:g}" for v in values]], rows),
+                markdown_table(["Learner", *[f"{param} = {v:g}" for v in values]], rows)
+                + "\nThe same selectors ranked at each value:\n\n"
+                + sweep_ordering_markdown(s.table),
             )
         )
     if not run.sweeps:
