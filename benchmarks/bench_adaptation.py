@@ -1,10 +1,16 @@
-"""Benchmark of the adaptation kernel: numba vs the numpy reference, and the rate distribution.
+"""Benchmark of the adaptation kernel: against its previous version, the numpy reference,
+and the rate distribution.
 
 Run: .venv/bin/python benchmarks/bench_adaptation.py [--pairs 1000] [--ref-pairs 40]
 Plans a small library (PRM*, fixed vertex count, so the benchmark is repeatable), draws
-problems, and reports trials/s and checks/trial for both implementations on the same pairs
-(one run, same machine), then the distribution of failure rates over colliding pairs and the
-diagnostics used to calibrate the round budget.
+problems, and reports, on the same pairs in one run:
+
+* the current kernel against the previous one (``kernel_before.py``): trials/s and ns per
+  configuration check on one thread (CPU time of the calling thread, so other load on the
+  machine matters less), the best of ``--repeats``, and whether every trial's outcome,
+  rounds and checks are identical;
+* the kernel against the numpy reference (identical rates);
+* the distribution of failure rates over colliding pairs and the calibration diagnostics.
 """
 
 from __future__ import annotations
@@ -13,14 +19,24 @@ import argparse
 import json
 import time
 
+import kernel_before
 import numba
 import numpy as np
 
-from primsel.motion.adaptation import AdaptParams, adaptation_diagnostics, failure_rates
+from primsel.motion.adaptation import AdaptParams, adaptation_diagnostics, failure_rates, kernel
+from primsel.motion.adaptation.packing import (
+    ObstacleTables,
+    PackedPaths,
+    Pairs,
+    TrialOutcomes,
+    Trials,
+    TrialSettings,
+)
 from primsel.motion.adaptation.reference import failure_rates_reference
 from primsel.motion.arm import DEFAULT_ARM
 from primsel.motion.planning import plan
 from primsel.motion.problems import ProblemSampler
+from primsel.motion.rng import seed_key
 
 
 def library(n_primitives: int, seed: int = 0):
@@ -40,6 +56,64 @@ def library(n_primitives: int, seed: int = 0):
     return paths
 
 
+def compare_kernels(paths, problems, prob, prim, n_trials, params, repeats):
+    """Run the colliding pairs' trials with both kernels on one thread; print the ratio."""
+    lengths = DEFAULT_ARM.lengths
+    used_prob, prob_local = np.unique(prob, return_inverse=True)
+    used_prim, prim_local = np.unique(prim, return_inverse=True)
+    tables = ObstacleTables.stack([problems[i] for i in used_prob], lengths)
+    packed = PackedPaths.build([paths[j] for j in used_prim], params.resolution)
+    pairs = Pairs(prob_local.astype(np.int64), prim_local.astype(np.int64), prob, prim)
+    n = prob.size
+    free, bad, checks = np.zeros(n, bool), np.zeros(n, bool), np.zeros(n, np.int64)
+    kernel.pairs_initially_free(
+        pairs, packed, tables, lengths, params.resolution, free, bad, checks
+    )
+    cp = np.flatnonzero(~free & ~bad)
+    trials = Trials(np.repeat(cp, n_trials), np.tile(np.arange(n_trials), cp.size))
+    settings = TrialSettings.build(params, DEFAULT_ARM.joint_limit)
+    key = seed_key(0, "bench")
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    best, outcomes = {}, {}
+    for name, mod in (("before", kernel_before), ("current", kernel)):
+        warm = Trials(trials.pair[:4], trials.trial[:4])
+        mod.run_trials(warm, pairs, packed, tables, lengths, key, settings, TrialOutcomes.empty(4))
+        best[name] = np.inf
+    for _ in range(repeats):  # interleaved, so both see the same machine load
+        for name, mod in (("before", kernel_before), ("current", kernel)):
+            out = TrialOutcomes.empty(trials.pair.size)
+            t = time.thread_time()
+            mod.run_trials(trials, pairs, packed, tables, lengths, key, settings, out)
+            best[name] = min(best[name], time.thread_time() - t)
+            outcomes[name] = out
+    numba.set_num_threads(threads)
+    n_checks = int(outcomes["current"].checks.sum())
+    print(
+        f"\n== kernels, {cp.size} colliding pairs x {n_trials} trials, "
+        f"max_rounds={params.max_rounds}, 1 thread, best of {repeats} =="
+    )
+    for name in best:
+        print(
+            f"{name:8s} {trials.pair.size / best[name]:9.0f} trials/s  "
+            f"{1e9 * best[name] / n_checks:6.1f} ns per configuration check"
+        )
+    fields = ("success", "rounds", "checks", "cap_hit", "max_length_ratio")
+    same = all(
+        np.array_equal(getattr(outcomes["before"], f), getattr(outcomes["current"], f))
+        for f in fields
+    )
+    ok = outcomes["current"].success
+    print(
+        f"successful trials {int(ok.sum())}, of which not certified over the whole motion "
+        f"{int((ok & ~outcomes['current'].certified).sum())}"
+    )
+    print(
+        f"speedup {best['before'] / best['current']:.2f}x; identical outcomes, rounds and "
+        f"checks: {same}"
+    )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--primitives", type=int, default=20)
@@ -48,6 +122,8 @@ def main() -> None:
     ap.add_argument("--ref-pairs", type=int, default=40)
     ap.add_argument("--trials", type=int, default=100)
     ap.add_argument("--max-rounds", type=int, default=AdaptParams().max_rounds)
+    ap.add_argument("--kernel-pairs", type=int, default=300)
+    ap.add_argument("--repeats", type=int, default=3)
     args = ap.parse_args()
     params = AdaptParams(max_rounds=args.max_rounds)
 
@@ -60,6 +136,17 @@ def main() -> None:
     prim = g.integers(0, len(paths), args.pairs)
 
     failure_rates(paths, problems, prob[:4], prim[:4], n_trials=2, params=params)  # compile
+    kp = slice(0, args.kernel_pairs)
+    for rounds in sorted({25, params.max_rounds}):
+        compare_kernels(
+            paths,
+            problems,
+            prob[kp],
+            prim[kp],
+            args.trials,
+            AdaptParams(max_rounds=rounds),
+            args.repeats,
+        )
     ref = slice(0, args.ref_pairs)
     r_k, s_k = failure_rates(
         paths, problems, prob[ref], prim[ref], n_trials=args.trials, params=params

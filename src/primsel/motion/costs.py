@@ -115,7 +115,8 @@ def cost_shard(
     -------
     arrays : dict
         Per pair: ids, ``rate``, ``colliding``, ``endpoint_collisions``, ``cap_hits``,
-        ``mean_rounds``, ``mean_checks``.
+        ``successes``, ``uncertified_successes`` (successful trials whose adapted path is not
+        certified over the whole motion), ``mean_rounds``, ``mean_checks``.
     timing : dict
         Pair, trial and check counts and wall times.
     """
@@ -138,6 +139,8 @@ def cost_shard(
         "colliding": st["colliding"],
         "endpoint_collisions": st["endpoint_collisions"],
         "cap_hits": st["cap_hits"],
+        "successes": st["successes"],
+        "uncertified_successes": st["uncertified_successes"],
         "mean_rounds": st["mean_rounds"],
         "mean_checks": st["mean_checks"],
     }
@@ -259,6 +262,11 @@ def assemble_data(
                 "(problem, primitive) pairs are missing from the test shards"
             )
         costs = m["cost"][known]
+        colliding = costs[m["colliding"][known]]
+        trials = {
+            key: int(sum(np.asarray(s[key]).sum() for s in inside if key in s))
+            for key in ("successes", "uncertified_successes")
+        }
         best = np.nanmin(np.where(known, m["cost"], np.inf), axis=1)
         summary[split] = {
             "n_problems": int(n),
@@ -268,6 +276,11 @@ def assemble_data(
             "fraction_rate_0": float(np.mean(costs == 0)),
             "fraction_rate_1": float(np.mean(costs == 1)),
             "fraction_graded": float(np.mean((costs > 0) & (costs < 1))),
+            "fraction_graded_of_colliding": float(np.mean((colliding > 0) & (colliding < 1)))
+            if colliding.size
+            else math.nan,
+            "successful_trials": trials["successes"],
+            "successful_trials_uncertified": trials["uncertified_successes"],
             "problems_with_a_free_primitive": int(np.sum(best == 0)),
             "problems_no_primitive_adapts": int(np.sum(best == 1)),
             "problems_without_edges": int(np.sum(~known.any(axis=1))),

@@ -43,7 +43,8 @@ Modules
 -------
 params       :class:`AdaptParams` (validated, frozen) and the defaults
 packing      the kernel's grouped inputs and outputs (named tuples of arrays)
-kernel       the numba kernels: batched collision checks, one trial, the parallel loops
+batch        the compiled batch collision check (single precision, culled, exact flags)
+kernel       the numba kernels: segment checks, one trial, the parallel loops
 driver       :func:`failure_rates` and :func:`adapt_once`, the Python entry points
 reference    the same procedure in plain numpy; tests check the two agree exactly
 calibration  :func:`adaptation_diagnostics`: length cap, round budget, rate histogram

@@ -160,12 +160,14 @@ def failure_rates(
     rates = np.where(endpoint_bad, 1.0, 0.0)
     successes = np.zeros(n_pairs, dtype=np.int64)
     cap_hits = np.zeros(n_pairs, dtype=np.int64)
+    uncertified = np.zeros(n_pairs, dtype=np.int64)
     mean_rounds = np.zeros(n_pairs)
     mean_checks = first_checks.astype(np.float64)
     if cp.size:
         s = succ.reshape(cp.size, n_trials)
         successes[cp] = s.sum(axis=1)
         cap_hits[cp] = cap.reshape(cp.size, n_trials).sum(axis=1)
+        uncertified[cp] = (succ & ~out.certified).reshape(cp.size, n_trials).sum(axis=1)
         mean_rounds[cp] = rounds.reshape(cp.size, n_trials).mean(axis=1)
         mean_checks[cp] = checks.reshape(cp.size, n_trials).mean(axis=1)
         rates[cp] = 1.0 - successes[cp] / n_trials
@@ -178,6 +180,7 @@ def failure_rates(
         "successes": successes,
         "failures": failures,
         "cap_hits": cap_hits,
+        "uncertified_successes": uncertified,
         "mean_rounds": mean_rounds,
         "mean_checks": mean_checks,
         "n_pairs": int(n_pairs),
@@ -200,6 +203,7 @@ def failure_rates(
             "rounds": out.rounds,
             "checks": out.checks,
             "cap_hit": out.cap_hit,
+            "certified": out.certified,
             "max_length_ratio": out.max_length_ratio,
         }
     return rates, stats

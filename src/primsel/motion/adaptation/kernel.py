@@ -1,8 +1,9 @@
-"""The compiled adaptation kernel (numba): collision batches, one trial, the parallel drivers.
+"""The compiled adaptation kernel (numba): segment checks, one trial, the parallel drivers.
 
 The procedure is described in :mod:`primsel.motion.adaptation`;
 :mod:`primsel.motion.adaptation.reference` performs the same operations in plain numpy.
-Arguments are grouped in the named tuples of :mod:`primsel.motion.adaptation.packing`.
+Arguments are grouped in the named tuples of :mod:`primsel.motion.adaptation.packing`;
+configurations are checked in batches by :mod:`primsel.motion.adaptation.batch`.
 """
 
 from __future__ import annotations
@@ -12,9 +13,10 @@ import time
 import numba
 import numpy as np
 
+from primsel.motion.adaptation.batch import batch_collide
 from primsel.motion.adaptation.packing import ObstacleTables
+from primsel.motion.certify import path_certified
 from primsel.motion.collision import config_collides, n_steps
-from primsel.motion.geometry import sincos
 from primsel.motion.rng import normal_pair, trial_key
 
 
@@ -50,90 +52,6 @@ def _config_collides(C, i, lengths, tables):
     )
 
 
-@numba.njit(cache=True, inline="always")
-def _link_hits(P, ka, cx, cy, r2, hit, m):
-    """OR into hit[:m] whether the link from point ka to point ka+1 of P hits circle (cx, cy)."""
-    for i in range(m):
-        ax = P[2 * ka, i]
-        ay = P[2 * ka + 1, i]
-        dx = P[2 * ka + 2, i] - ax
-        dy = P[2 * ka + 3, i] - ay
-        wx = cx - ax
-        wy = cy - ay
-        dd = dx * dx + dy * dy
-        t = (wx * dx + wy * dy) / dd
-        t = min(max(t, 0.0), 1.0)
-        ex = cx - (ax + t * dx)
-        ey = cy - (ay + t * dy)
-        hit[i] = hit[i] | (ex * ex + ey * ey < r2)
-
-
-@numba.njit(cache=True)
-def batch_collide(Q, m, lengths, tables, P, hit):
-    """Collision flags of a batch of configurations laid out per joint.
-
-    Same arithmetic as :func:`primsel.motion.collision.config_collides`, organised as loops over
-    configurations so LLVM vectorises the kinematics and the segment tests (~2.5x faster
-    than checking configuration by configuration).
-
-    Parameters
-    ----------
-    Q : numpy.ndarray
-        (4, >= m) joint angles, configuration i in column i.
-    m : int
-        Number of configurations to check.
-    lengths : numpy.ndarray
-        Link lengths (4,).
-    tables : ObstacleTables
-        The obstacle tables of one problem.
-    P : numpy.ndarray
-        (10, >= m) workspace: base and joint positions x, y per configuration.
-    hit : numpy.ndarray
-        bool (>= m,) output: ``hit[i]`` is set to whether configuration i collides.
-    """
-    l0 = lengths[0]
-    l1 = lengths[1]
-    l2 = lengths[2]
-    l3 = lengths[3]
-    for i in range(m):
-        t = Q[0, i]
-        s, c = sincos(t)
-        x = l0 * c
-        y = l0 * s
-        P[0, i] = 0.0
-        P[1, i] = 0.0
-        P[2, i] = x
-        P[3, i] = y
-        t = t + Q[1, i]
-        s, c = sincos(t)
-        x = x + l1 * c
-        y = y + l1 * s
-        P[4, i] = x
-        P[5, i] = y
-        t = t + Q[2, i]
-        s, c = sincos(t)
-        x = x + l2 * c
-        y = y + l2 * s
-        P[6, i] = x
-        P[7, i] = y
-        t = t + Q[3, i]
-        s, c = sincos(t)
-        x = x + l3 * c
-        y = y + l3 * s
-        P[8, i] = x
-        P[9, i] = y
-        hit[i] = False
-    cx = tables.cx
-    cy = tables.cy
-    r2 = tables.r2
-    link_obs = tables.link_obs
-    link_cnt = tables.link_cnt
-    for k in range(4):
-        for j in range(link_cnt[k]):
-            o = link_obs[k, j]
-            _link_hits(P, k, cx[o], cy[o], r2[o], hit, m)
-
-
 @numba.njit(cache=True)
 def _steps(C, i, resolution):
     return n_steps(
@@ -151,18 +69,23 @@ def _steps(C, i, resolution):
 
 @numba.njit(cache=True)
 def _workspace(width):
-    """Batch workspace (Q, P, hit) for up to ``width`` configurations."""
-    return np.empty((4, width)), np.empty((10, width)), np.empty(width, dtype=np.bool_)
+    """Batch workspace (Q, P, gap, hit) for up to ``width`` configurations."""
+    return (
+        np.empty((4, width)),
+        np.zeros((10, width), dtype=np.float32),
+        np.empty(width, dtype=np.float32),
+        np.empty(width, dtype=np.bool_),
+    )
 
 
 @numba.njit(cache=True)
 def _check_segments(C, segs, nsegs, ks, col, work, lengths, tables):
     """Re-check segments segs[:nsegs] (increasing); update col; return (checks, d_ncol).
 
-    ``work`` is a workspace (Q, P, hit) from :func:`_workspace` wide enough for the
+    ``work`` is a workspace (Q, P, gap, hit) from :func:`_workspace` wide enough for the
     segments' configurations.
     """
-    Q, P, hit = work
+    Q, P, gap, hit = work
     m = 0
     for j in range(nsegs):
         s = segs[j]
@@ -182,7 +105,7 @@ def _check_segments(C, segs, nsegs, ks, col, work, lengths, tables):
             Q[2, m] = a2 + f * d2
             Q[3, m] = a3 + f * d3
             m += 1
-    batch_collide(Q, m, lengths, tables, P, hit)
+    batch_collide(Q, m, lengths, tables, P, gap, hit)
     dn = 0
     i = 0
     for j in range(nsegs):
@@ -408,6 +331,7 @@ def run_trials(trials, pairs, paths, tables, lengths, seed_k, settings, out):
     out_checks = out.checks
     out_cap = out.cap_hit
     out_ratio = out.max_length_ratio
+    out_certified = out.certified
     for it in numba.prange(item_pair.shape[0]):
         p = item_pair[it]
         prim = pairs.prim[p]
@@ -420,9 +344,12 @@ def run_trials(trials, pairs, paths, tables, lengths, seed_k, settings, out):
             C[i, 2] = dense[off + i, 2]
             C[i, 3] = dense[off + i, 3]
         key = trial_key(seed_k, pairs.key_prob[p], pairs.key_prim[p], item_trial[it])
-        ok, rounds, chk, caphit, ratio = adapt_trial(
-            C, key, lengths, _tables_of(tables, pairs.prob[p]), settings
-        )
+        tp = _tables_of(tables, pairs.prob[p])
+        ok, rounds, chk, caphit, ratio = adapt_trial(C, key, lengths, tp, settings)
+        if ok:  # success is decided at e; whether the whole motion is free is reported
+            out_certified[it] = path_certified(
+                C, lengths, tp.cx, tp.cy, tp.r2, tp.link_obs, tp.link_cnt
+            )
         out_success[it] = ok
         out_rounds[it] = rounds
         out_checks[it] = chk

@@ -169,10 +169,16 @@ class TrialOutcomes(NamedTuple):
     checks: np.ndarray
     cap_hit: np.ndarray
     max_length_ratio: np.ndarray
+    certified: np.ndarray
 
     @classmethod
     def empty(cls, n: int) -> TrialOutcomes:
-        """Outcome arrays of ``n`` trials (failed, 0 rounds, 0 checks, ratio 1).
+        """Outcome arrays of ``n`` trials (failed, 0 rounds, 0 checks, ratio 1, uncertified).
+
+        ``certified`` tells, for a successful trial, whether its adapted path (the straight
+        segments between the final control points) is also certified collision-free over the
+        whole motion (:func:`primsel.motion.certify.path_certified`); success itself is
+        decided at resolution e, as in the paper.
 
         Parameters
         ----------
@@ -182,8 +188,8 @@ class TrialOutcomes(NamedTuple):
         Returns
         -------
         TrialOutcomes
-            ``success`` and ``cap_hit`` bool, ``rounds`` and ``checks`` int64,
-            ``max_length_ratio`` float64, each (n,), for the kernel to fill.
+            ``success``, ``cap_hit`` and ``certified`` bool, ``rounds`` and ``checks``
+            int64, ``max_length_ratio`` float64, each (n,), for the kernel to fill.
         """
         return cls(
             np.zeros(n, dtype=np.bool_),
@@ -191,6 +197,7 @@ class TrialOutcomes(NamedTuple):
             np.zeros(n, dtype=np.int64),
             np.zeros(n, dtype=np.bool_),
             np.ones(n),
+            np.zeros(n, dtype=np.bool_),
         )
 
 

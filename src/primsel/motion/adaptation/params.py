@@ -10,10 +10,10 @@ import numpy as np
 from primsel.motion.geometry import sincos_np
 from primsel.motion.planning import DEFAULT_RESOLUTION
 
-#: Default round budget. It fits the study's run-time limit and is about 10x below the rounds
+#: Default round budget. It fits the study's run-time limit and is about 4x below the rounds
 #: a straightforward implementation performs in the paper's 0.1 s cutoff (docs/motion.md,
 #: "The round budget"; measured by :func:`primsel.motion.adaptation.adaptation_diagnostics`).
-DEFAULT_MAX_ROUNDS = 25
+DEFAULT_MAX_ROUNDS = 50
 
 
 @dataclass(frozen=True)

@@ -1,12 +1,15 @@
 """Plain numpy implementation of the adaptation procedure (the kernel's test oracle).
 
 Written for readability, one trial at a time, vectorised only within a round; it follows the
-procedure described in :mod:`primsel.motion.adaptation` step by step and performs the same
-IEEE operations in the same order (the polynomial ``sincos_np``, the counter-based
-generator's numpy twin, the same segment-circle formula), so its outcomes, round counts and
-check counts equal those of :mod:`primsel.motion.adaptation.kernel` exactly, without
-importing it. It is ~50-100x slower and is used by tests, by the benchmark, and to calibrate
-the round budget (what a straightforward implementation does in the paper's 0.1 s).
+procedure described in :mod:`primsel.motion.adaptation` step by step with the IEEE
+operations of :func:`primsel.motion.collision.config_collides` (the polynomial
+``sincos_np``, the same segment-circle formula) and the counter-based generator's numpy
+twin. The kernel computes its collision flags differently
+(:mod:`primsel.motion.adaptation.batch`) but provably decides every configuration as this
+arithmetic does, so outcomes, round counts and check counts are equal exactly; this module
+does not import the kernel. It is ~50-100x slower and is used by tests, by the benchmark, and
+to calibrate the round budget (what a straightforward implementation does in the paper's
+0.1 s).
 """
 
 from __future__ import annotations

@@ -1,0 +1,386 @@
+"""The adaptation kernel as it was before the single-precision, culled collision batches.
+
+Kept unchanged (only this docstring and the unused first-check loop are not) so that
+``benchmarks/bench_adaptation.py`` measures the current kernel against it in one run, on the
+same pairs and the same machine: trials per second and whether every outcome is identical.
+It checks each configuration against every reachable obstacle in double precision with one
+division per link-obstacle test.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numba
+import numpy as np
+
+from primsel.motion.adaptation.packing import ObstacleTables
+from primsel.motion.collision import config_collides, n_steps
+from primsel.motion.geometry import sincos
+from primsel.motion.rng import normal_pair, trial_key
+
+
+@numba.njit(cache=False)
+def _now():
+    with numba.objmode(t="float64"):
+        t = time.perf_counter()
+    return t
+
+
+@numba.njit(cache=False, inline="always")
+def _tables_of(tables, i):
+    """The obstacle tables of problem i of stacked tables."""
+    return ObstacleTables(
+        tables.cx[i], tables.cy[i], tables.r2[i], tables.link_obs[i], tables.link_cnt[i]
+    )
+
+
+@numba.njit(cache=False, inline="always")
+def _config_collides(C, i, lengths, tables):
+    """Whether configuration C[i] collides (:func:`primsel.motion.collision.config_collides`)."""
+    return config_collides(
+        C[i, 0],
+        C[i, 1],
+        C[i, 2],
+        C[i, 3],
+        lengths,
+        tables.cx,
+        tables.cy,
+        tables.r2,
+        tables.link_obs,
+        tables.link_cnt,
+    )
+
+
+@numba.njit(cache=False, inline="always")
+def _link_hits(P, ka, cx, cy, r2, hit, m):
+    """OR into hit[:m] whether the link from point ka to point ka+1 of P hits circle (cx, cy)."""
+    for i in range(m):
+        ax = P[2 * ka, i]
+        ay = P[2 * ka + 1, i]
+        dx = P[2 * ka + 2, i] - ax
+        dy = P[2 * ka + 3, i] - ay
+        wx = cx - ax
+        wy = cy - ay
+        dd = dx * dx + dy * dy
+        t = (wx * dx + wy * dy) / dd
+        t = min(max(t, 0.0), 1.0)
+        ex = cx - (ax + t * dx)
+        ey = cy - (ay + t * dy)
+        hit[i] = hit[i] | (ex * ex + ey * ey < r2)
+
+
+@numba.njit(cache=False)
+def batch_collide(Q, m, lengths, tables, P, hit):
+    """Collision flags of a batch of configurations laid out per joint.
+
+    Same arithmetic as :func:`primsel.motion.collision.config_collides`, organised as loops over
+    configurations so LLVM vectorises the kinematics and the segment tests (~2.5x faster
+    than checking configuration by configuration).
+
+    Parameters
+    ----------
+    Q : numpy.ndarray
+        (4, >= m) joint angles, configuration i in column i.
+    m : int
+        Number of configurations to check.
+    lengths : numpy.ndarray
+        Link lengths (4,).
+    tables : ObstacleTables
+        The obstacle tables of one problem.
+    P : numpy.ndarray
+        (10, >= m) workspace: base and joint positions x, y per configuration.
+    hit : numpy.ndarray
+        bool (>= m,) output: ``hit[i]`` is set to whether configuration i collides.
+    """
+    l0 = lengths[0]
+    l1 = lengths[1]
+    l2 = lengths[2]
+    l3 = lengths[3]
+    for i in range(m):
+        t = Q[0, i]
+        s, c = sincos(t)
+        x = l0 * c
+        y = l0 * s
+        P[0, i] = 0.0
+        P[1, i] = 0.0
+        P[2, i] = x
+        P[3, i] = y
+        t = t + Q[1, i]
+        s, c = sincos(t)
+        x = x + l1 * c
+        y = y + l1 * s
+        P[4, i] = x
+        P[5, i] = y
+        t = t + Q[2, i]
+        s, c = sincos(t)
+        x = x + l2 * c
+        y = y + l2 * s
+        P[6, i] = x
+        P[7, i] = y
+        t = t + Q[3, i]
+        s, c = sincos(t)
+        x = x + l3 * c
+        y = y + l3 * s
+        P[8, i] = x
+        P[9, i] = y
+        hit[i] = False
+    cx = tables.cx
+    cy = tables.cy
+    r2 = tables.r2
+    link_obs = tables.link_obs
+    link_cnt = tables.link_cnt
+    for k in range(4):
+        for j in range(link_cnt[k]):
+            o = link_obs[k, j]
+            _link_hits(P, k, cx[o], cy[o], r2[o], hit, m)
+
+
+@numba.njit(cache=False)
+def _steps(C, i, resolution):
+    return n_steps(
+        C[i, 0],
+        C[i, 1],
+        C[i, 2],
+        C[i, 3],
+        C[i + 1, 0],
+        C[i + 1, 1],
+        C[i + 1, 2],
+        C[i + 1, 3],
+        resolution,
+    )
+
+
+@numba.njit(cache=False)
+def _workspace(width):
+    """Batch workspace (Q, P, hit) for up to ``width`` configurations."""
+    return np.empty((4, width)), np.empty((10, width)), np.empty(width, dtype=np.bool_)
+
+
+@numba.njit(cache=False)
+def _check_segments(C, segs, nsegs, ks, col, work, lengths, tables):
+    """Re-check segments segs[:nsegs] (increasing); update col; return (checks, d_ncol).
+
+    ``work`` is a workspace (Q, P, hit) from :func:`_workspace` wide enough for the
+    segments' configurations.
+    """
+    Q, P, hit = work
+    m = 0
+    for j in range(nsegs):
+        s = segs[j]
+        k = ks[s]
+        a0 = C[s, 0]
+        a1 = C[s, 1]
+        a2 = C[s, 2]
+        a3 = C[s, 3]
+        d0 = C[s + 1, 0] - a0
+        d1 = C[s + 1, 1] - a1
+        d2 = C[s + 1, 2] - a2
+        d3 = C[s + 1, 3] - a3
+        for t in range(k):
+            f = t / k
+            Q[0, m] = a0 + f * d0
+            Q[1, m] = a1 + f * d1
+            Q[2, m] = a2 + f * d2
+            Q[3, m] = a3 + f * d3
+            m += 1
+    batch_collide(Q, m, lengths, tables, P, hit)
+    dn = 0
+    i = 0
+    for j in range(nsegs):
+        s = segs[j]
+        h = False
+        for _t in range(ks[s]):
+            h = h | hit[i]
+            i += 1
+        if h != col[s]:
+            dn += 1 if h else -1
+            col[s] = h
+    return m, dn
+
+
+@numba.njit(cache=False)
+def adapt_trial(C, key, lengths, tables, settings):
+    """Run one adaptation trial in place on control points C.
+
+    Parameters
+    ----------
+    C : numpy.ndarray
+        (n, 4) control points (the primitive path densified at e); overwritten with the
+        final control points.
+    key : numpy.uint64
+        The trial's random key (:func:`primsel.motion.rng.trial_key`).
+    lengths : numpy.ndarray
+        Link lengths (4,).
+    tables : ObstacleTables
+        The obstacle tables of the problem.
+    settings : TrialSettings
+        The adaptation parameters.
+
+    Returns
+    -------
+    tuple
+        ``(success, rounds, checks, cap_hit, max_length_ratio)``.
+    """
+    resolution = settings.resolution
+    sigma = settings.sigma
+    taper_w = settings.taper_w
+    merge_gap = settings.merge_gap
+    max_rounds = settings.max_rounds
+    length_cap = settings.length_cap
+    joint_limit = settings.joint_limit
+    time_limit = settings.time_limit
+    n = C.shape[0]
+    nseg = n - 1
+    taper = taper_w.shape[0] - 1
+    if _config_collides(C, 0, lengths, tables) or _config_collides(C, n - 1, lengths, tables):
+        return False, 0, np.int64(2), False, 1.0
+    t0 = _now() if time_limit > 0 else 0.0
+    ks = np.empty(nseg, dtype=np.int64)
+    col = np.zeros(nseg, dtype=np.bool_)
+    dirty = np.zeros(nseg, dtype=np.bool_)
+    segs = np.empty(nseg, dtype=np.int64)
+    ra = np.empty(nseg, dtype=np.int64)
+    rb = np.empty(nseg, dtype=np.int64)
+    total = 1
+    for i in range(nseg):
+        k = _steps(C, i, resolution)
+        ks[i] = k
+        total += k
+        segs[i] = i
+    n0 = total
+    cap = length_cap * n0
+    width = 2 * total
+    work = _workspace(width)
+    checks, ncol = _check_segments(C, segs, nseg, ks, col, work, lengths, tables)
+    checks = np.int64(checks)
+    if ncol == 0:
+        return True, 0, checks, False, 1.0
+    max_ratio = 1.0
+    counter = np.uint64(0)
+    four = np.uint64(4)
+    two = np.uint64(2)
+    for r in range(1, max_rounds + 1):
+        # a. colliding runs -> merged control-point ranges
+        nr = 0
+        i = 0
+        while i < nseg:
+            if col[i]:
+                a = i
+                while i < nseg and col[i]:
+                    i += 1
+                if nr > 0 and a - rb[nr - 1] < merge_gap:
+                    rb[nr - 1] = i
+                else:
+                    ra[nr] = a
+                    rb[nr] = i
+                    nr += 1
+            else:
+                i += 1
+        # b. one tapered displacement per range
+        for j in range(nr):
+            z0, z1 = normal_pair(key, counter)
+            z2, z3 = normal_pair(key, counter + two)
+            counter += four
+            e0 = sigma * z0
+            e1 = sigma * z1
+            e2 = sigma * z2
+            e3 = sigma * z3
+            a = ra[j]
+            b = rb[j]
+            lo = max(a - taper, 1)
+            hi = min(b + taper, n - 2)
+            for idx in range(lo, hi + 1):
+                if idx < a:
+                    w = taper_w[a - idx]
+                elif idx > b:
+                    w = taper_w[idx - b]
+                else:
+                    w = 1.0
+                C[idx, 0] = min(max(C[idx, 0] + w * e0, -joint_limit), joint_limit)
+                C[idx, 1] = min(max(C[idx, 1] + w * e1, -joint_limit), joint_limit)
+                C[idx, 2] = min(max(C[idx, 2] + w * e2, -joint_limit), joint_limit)
+                C[idx, 3] = min(max(C[idx, 3] + w * e3, -joint_limit), joint_limit)
+            for s in range(lo - 1, hi + 1):
+                dirty[s] = True
+        # c. re-discretise what moved; length cap
+        nd = 0
+        for s in range(nseg):
+            if dirty[s]:
+                dirty[s] = False
+                k = _steps(C, s, resolution)
+                total += k - ks[s]
+                ks[s] = k
+                segs[nd] = s
+                nd += 1
+        ratio = total / n0
+        if ratio > max_ratio:
+            max_ratio = ratio
+        if total > cap:
+            return False, r, checks, True, max_ratio
+        if total > width:  # workspace grows with the dense path (only without a tight cap)
+            width = 2 * total
+            work = _workspace(width)
+        # d. re-check what moved
+        chk, dn = _check_segments(C, segs, nd, ks, col, work, lengths, tables)
+        checks += chk
+        ncol += dn
+        if ncol == 0:
+            return True, r, checks, False, max_ratio
+        if time_limit > 0 and _now() - t0 > time_limit:
+            return False, r, checks, False, max_ratio
+    return False, max_rounds, checks, False, max_ratio
+
+
+@numba.njit(cache=False, parallel=True)
+def run_trials(trials, pairs, paths, tables, lengths, seed_k, settings, out):
+    """Run the adaptation trials ``trials`` in parallel, writing their outcomes to ``out``.
+
+    Parameters
+    ----------
+    trials : Trials
+        The work items: pair index and trial index.
+    pairs : Pairs
+        The pairs; ``key_prob`` and ``key_prim`` key the random numbers with ``seed_k``.
+    paths : PackedPaths
+        The densified primitive paths (each trial works on a copy).
+    tables : ObstacleTables
+        The obstacle tables, stacked over problems.
+    lengths : numpy.ndarray
+        Link lengths (4,).
+    seed_k : numpy.uint64
+        The seed key (:func:`primsel.motion.rng.seed_key`).
+    settings : TrialSettings
+        The adaptation parameters.
+    out : TrialOutcomes
+        Outputs, one entry per work item.
+    """
+    item_pair = trials.pair
+    item_trial = trials.trial
+    dense = paths.dense
+    offsets = paths.offsets
+    out_success = out.success
+    out_rounds = out.rounds
+    out_checks = out.checks
+    out_cap = out.cap_hit
+    out_ratio = out.max_length_ratio
+    for it in numba.prange(item_pair.shape[0]):
+        p = item_pair[it]
+        prim = pairs.prim[p]
+        off = offsets[prim]
+        n = offsets[prim + 1] - off
+        C = np.empty((n, 4))
+        for i in range(n):
+            C[i, 0] = dense[off + i, 0]
+            C[i, 1] = dense[off + i, 1]
+            C[i, 2] = dense[off + i, 2]
+            C[i, 3] = dense[off + i, 3]
+        key = trial_key(seed_k, pairs.key_prob[p], pairs.key_prim[p], item_trial[it])
+        ok, rounds, chk, caphit, ratio = adapt_trial(
+            C, key, lengths, _tables_of(tables, pairs.prob[p]), settings
+        )
+        out_success[it] = ok
+        out_rounds[it] = rounds
+        out_checks[it] = chk
+        out_cap[it] = caphit
+        out_ratio[it] = ratio
