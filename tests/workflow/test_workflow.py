@@ -288,6 +288,7 @@ def test_motion_outputs_have_the_documented_layout(built):
 
 
 def test_motion_library_paths_are_collision_free_in_their_problems(built):
+    from primsel.motion.certify import path_is_certified
     from primsel.motion.collision import path_is_free
     from primsel.motion.planar_arm import make_arm
     from primsel.motion.problems import unpack_paths
@@ -301,9 +302,12 @@ def test_motion_library_paths_are_collision_free_in_their_problems(built):
         assert path is not None
         np.testing.assert_allclose(path[0], arm.start_q)
         np.testing.assert_allclose(path[-1], arm.goal_q)
-        assert path_is_free(
-            path, TINY["motion"]["adapt"]["resolution"], arm.lengths, prob.centres, prob.radii
-        )
+        assert path_is_certified(path, arm.lengths, prob.centres, prob.radii)
+        # independently: exact configuration checks at ten times the adaptation resolution
+        fine = TINY["motion"]["adapt"]["resolution"] / 10
+        assert path_is_free(path, fine, arm.lengths, prob.centres, prob.radii)
+    distinct = {tuple(np.round(p, 9).ravel()) for p in paths}
+    assert len(distinct) == len(paths)  # motion.pools.distinct_paths
 
 
 def test_motion_shard_count_does_not_change_the_costs(built, tmp_path):

@@ -94,6 +94,13 @@ def _check_segments(C, segs, nsegs, ks, col, work, lengths, tables):
         a1 = C[s, 1]
         a2 = C[s, 2]
         a3 = C[s, 3]
+        if k == 1:  # the segment's only configuration is its start
+            Q[0, m] = a0
+            Q[1, m] = a1
+            Q[2, m] = a2
+            Q[3, m] = a3
+            m += 1
+            continue
         d0 = C[s + 1, 0] - a0
         d1 = C[s + 1, 1] - a1
         d2 = C[s + 1, 2] - a2
@@ -110,14 +117,24 @@ def _check_segments(C, segs, nsegs, ks, col, work, lengths, tables):
     i = 0
     for j in range(nsegs):
         s = segs[j]
-        h = False
-        for _t in range(ks[s]):
+        h = hit[i]
+        i += 1
+        for _t in range(1, ks[s]):
             h = h | hit[i]
             i += 1
         if h != col[s]:
             dn += 1 if h else -1
             col[s] = h
     return m, dn
+
+
+@numba.njit(cache=True, inline="always")
+def _shift(C, idx, w, e0, e1, e2, e3, joint_limit):
+    """Add w * (e0, e1, e2, e3) to control point idx, clamped to the joint limits."""
+    C[idx, 0] = min(max(C[idx, 0] + w * e0, -joint_limit), joint_limit)
+    C[idx, 1] = min(max(C[idx, 1] + w * e1, -joint_limit), joint_limit)
+    C[idx, 2] = min(max(C[idx, 2] + w * e2, -joint_limit), joint_limit)
+    C[idx, 3] = min(max(C[idx, 3] + w * e3, -joint_limit), joint_limit)
 
 
 @numba.njit(cache=True)
@@ -159,7 +176,8 @@ def adapt_trial(C, key, lengths, tables, settings):
     t0 = _now() if time_limit > 0 else 0.0
     ks = np.empty(nseg, dtype=np.int64)
     col = np.zeros(nseg, dtype=np.bool_)
-    dirty = np.zeros(nseg, dtype=np.bool_)
+    dlo = np.empty(nseg, dtype=np.int64)
+    dhi = np.empty(nseg, dtype=np.int64)
     segs = np.empty(nseg, dtype=np.int64)
     ra = np.empty(nseg, dtype=np.int64)
     rb = np.empty(nseg, dtype=np.int64)
@@ -199,6 +217,7 @@ def adapt_trial(C, key, lengths, tables, settings):
             else:
                 i += 1
         # b. one tapered displacement per range
+        nd = 0
         for j in range(nr):
             z0, z1 = normal_pair(key, counter)
             z2, z3 = normal_pair(key, counter + two)
@@ -211,29 +230,28 @@ def adapt_trial(C, key, lengths, tables, settings):
             b = rb[j]
             lo = max(a - taper, 1)
             hi = min(b + taper, n - 2)
-            for idx in range(lo, hi + 1):
-                if idx < a:
-                    w = taper_w[a - idx]
-                elif idx > b:
-                    w = taper_w[idx - b]
-                else:
-                    w = 1.0
-                C[idx, 0] = min(max(C[idx, 0] + w * e0, -joint_limit), joint_limit)
-                C[idx, 1] = min(max(C[idx, 1] + w * e1, -joint_limit), joint_limit)
-                C[idx, 2] = min(max(C[idx, 2] + w * e2, -joint_limit), joint_limit)
-                C[idx, 3] = min(max(C[idx, 3] + w * e3, -joint_limit), joint_limit)
-            for s in range(lo - 1, hi + 1):
-                dirty[s] = True
+            for idx in range(lo, a):
+                _shift(C, idx, taper_w[a - idx], e0, e1, e2, e3, joint_limit)
+            for idx in range(max(a, lo), min(b, hi) + 1):
+                _shift(C, idx, 1.0, e0, e1, e2, e3, joint_limit)
+            for idx in range(b + 1, hi + 1):
+                _shift(C, idx, taper_w[idx - b], e0, e1, e2, e3, joint_limit)
+            # segments lo - 1 .. hi moved: extend the last dirty interval or start one
+            if nd > 0 and lo - 1 <= dhi[nd - 1] + 1:
+                dhi[nd - 1] = max(dhi[nd - 1], hi)
+            else:
+                dlo[nd] = lo - 1
+                dhi[nd] = hi
+                nd += 1
         # c. re-discretise what moved; length cap
-        nd = 0
-        for s in range(nseg):
-            if dirty[s]:
-                dirty[s] = False
+        ns = 0
+        for j in range(nd):
+            for s in range(dlo[j], dhi[j] + 1):
                 k = _steps(C, s, resolution)
                 total += k - ks[s]
                 ks[s] = k
-                segs[nd] = s
-                nd += 1
+                segs[ns] = s
+                ns += 1
         ratio = total / n0
         if ratio > max_ratio:
             max_ratio = ratio
@@ -243,7 +261,7 @@ def adapt_trial(C, key, lengths, tables, settings):
             width = 2 * total
             work = _workspace(width)
         # d. re-check what moved
-        chk, dn = _check_segments(C, segs, nd, ks, col, work, lengths, tables)
+        chk, dn = _check_segments(C, segs, ns, ks, col, work, lengths, tables)
         checks += chk
         ncol += dn
         if ncol == 0:
