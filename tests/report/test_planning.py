@@ -1,6 +1,6 @@
-"""The summary's clause on the planned library, from a planning summary."""
+"""The summary's clauses on the planned library and the cost matrices, from their summaries."""
 
-from primsel.report.planning import library_statement
+from primsel.report.planning import costs_statement, library_statement
 
 PLANNING = {
     "library_size": 100,
@@ -35,3 +35,30 @@ def test_a_summary_without_the_new_counts_still_reads():
     text = library_statement(old)
     assert text.startswith("a library of 100 primitives (PRM* solved")
     assert "repeat" not in text and "skipping 10 unsolved;" in text
+
+
+TRAIN = {"n_problems": 500, "n_pairs": 10000, "mean_rate": 0.25}
+TEST = {
+    "n_problems": 500,
+    "n_pairs": 50000,
+    "mean_rate": 0.3125,
+    "colliding_fraction": 0.6,
+    "problems_no_primitive_adapts": 3,
+    "fraction_graded_of_colliding": 0.7,
+    "successful_trials": 800,
+    "successful_trials_uncertified": 20,
+}
+
+
+def test_costs_clause_states_graded_pairs_and_uncertified_successes():
+    text = costs_statement(TRAIN, TEST)
+    assert "500 test problems (50000 pairs); mean failure rate 0.250 (train), 0.312" in text
+    assert "60% of the test pairs collide at the first check, 70% of those" in text
+    assert "of 800 successful test trials, 20 (2.5%) end on a path" in text
+
+
+def test_costs_clause_of_an_older_run_leaves_the_new_counts_out():
+    old = {k: v for k, v in TEST.items() if not k.startswith(("fraction_graded", "successful"))}
+    text = costs_statement(TRAIN, old)
+    assert "graded" not in text and "certified" not in text
+    assert text.endswith("test problems where no primitive ever adapts: 3")

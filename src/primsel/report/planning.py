@@ -1,4 +1,4 @@
-"""What the planned library of a motion run is made of, stated from its planning summary."""
+"""What a motion run's library and cost matrices are made of, stated from their summaries."""
 
 from __future__ import annotations
 
@@ -44,3 +44,44 @@ def library_statement(planning: dict) -> str:
         f"; {p['vertices_mean']:.0f} roadmap vertices and path length "
         f"{p['path_cost_mean']:.3f} on average)"
     )
+
+
+def costs_statement(train: dict, test: dict) -> str:
+    """One clause on a run's cost matrices: rates, graded pairs, uncertified successes.
+
+    Parameters
+    ----------
+    train, test : dict
+        The ``train`` and ``test`` entries of ``costs_summary.json``
+        (:func:`primsel.motion.costs.assemble_data`); ``fraction_graded_of_colliding``,
+        ``successful_trials`` and ``successful_trials_uncertified`` are optional (older runs).
+
+    Returns
+    -------
+    str
+        E.g. "500 training problems (10000 pairs) and 500 test problems (50000 pairs); mean
+        failure rate 0.300 (train), 0.310 (test); 60% of the test pairs collide at the first
+        check, 70% of those have a graded rate (0 < rate < 1); test problems where no
+        primitive ever adapts: 3; of 900000 successful test trials, 3000 (0.3%) end on a
+        path that passes at e but is not certified over the whole motion".
+    """
+    text = (
+        f"{train['n_problems']} training problems ({train['n_pairs']} pairs) and "
+        f"{test['n_problems']} test problems ({test['n_pairs']} pairs); mean failure rate "
+        f"{train['mean_rate']:.3f} (train), {test['mean_rate']:.3f} (test); "
+        f"{test['colliding_fraction']:.0%} of the test pairs collide at the first check"
+    )
+    if "fraction_graded_of_colliding" in test:
+        text += (
+            f", {test['fraction_graded_of_colliding']:.0%} of those have a graded rate "
+            "(0 < rate < 1)"
+        )
+    none = test["problems_no_primitive_adapts"]
+    text += f"; test problems where no primitive ever adapts: {none}"
+    if test.get("successful_trials"):
+        n, u = test["successful_trials"], test["successful_trials_uncertified"]
+        text += (
+            f"; of {n} successful test trials, {u} ({u / n:.1%}) end on a path that passes at "
+            "e but is not certified over the whole motion (docs/certification.md)"
+        )
+    return text

@@ -18,7 +18,7 @@ from primsel.report.conclusions import (
     synthetic_conclusions,
 )
 from primsel.report.extensions import sweep_ordering_markdown
-from primsel.report.planning import library_statement
+from primsel.report.planning import costs_statement, library_statement
 from primsel.report.tables import (
     DATASET_LABELS,
     PLANNER_LABELS,
@@ -249,15 +249,8 @@ def _synthetic_section(run: RunTables) -> str:
 def _runs_statement(motion_runs: dict) -> str:
     lines, files = [], []
     for seed, r in sorted(motion_runs.items()):
-        p, tr, te = r["planning"], r["costs"]["train"], r["costs"]["test"]
-        lines.append(
-            f"- Seed {seed}: {library_statement(p)}; {tr['n_problems']} training problems "
-            f"({tr['n_pairs']} pairs) and {te['n_problems']} test problems ({te['n_pairs']} "
-            f"pairs); mean failure rate {_num(tr['mean_rate'])} (train), "
-            f"{_num(te['mean_rate'])} (test); {te['colliding_fraction']:.0%} of the test pairs "
-            "collide at the first check; test problems where no primitive ever adapts: "
-            f"{te['problems_no_primitive_adapts']}."
-        )
+        costs = costs_statement(r["costs"]["train"], r["costs"]["test"])
+        lines.append(f"- Seed {seed}: {library_statement(r['planning'])}; {costs}.")
         files += [
             f"motion/seed{seed}/planning_summary.json",
             f"motion/seed{seed}/costs_summary.json",
