@@ -39,6 +39,8 @@ rule motion_plan_shard:
         "results/logs/motion/seed{seed}/plan_shard{shard}.log",
     benchmark:
         "results/benchmarks/motion/seed{seed}/plan_shard{shard}.tsv"
+    # long jobs first, so short ones fill the cores at the end
+    priority: 10
     conda:
         ENV_FILE
     threads: 1
@@ -101,6 +103,8 @@ rule motion_costs_shard:
         "results/benchmarks/motion/seed{seed}/costs_{split}_shard{shard}.tsv"
     wildcard_constraints:
         split="train|test",
+    # long jobs first, so short ones fill the cores at the end
+    priority: 10
     conda:
         ENV_FILE
     threads: 1
@@ -155,6 +159,8 @@ rule motion_adaptation_diagnostics:
         "results/logs/motion/adaptation_diagnostics.log",
     benchmark:
         "results/benchmarks/motion/adaptation_diagnostics.tsv"
+    # long jobs first, so short ones fill the cores at the end
+    priority: 10
     conda:
         ENV_FILE
     threads: 2

@@ -61,6 +61,8 @@ rule motion_online_run:
         "results/benchmarks/motion/online/{method}.tsv"
     wildcard_constraints:
         method="|".join(ONLINE_METHODS),
+    # long jobs first, so short ones fill the cores at the end
+    priority: 10
     conda:
         ENV_FILE
     threads: 1

@@ -21,6 +21,8 @@ rule scaling_costs_shard:
         split="train|test",
         size=r"\d+",
         shard=r"\d+",
+    # long jobs first, so short ones fill the cores at the end
+    priority: 10
     conda:
         ENV_FILE
     threads: 1

@@ -20,6 +20,8 @@ rule motion_sweep_data:
     wildcard_constraints:
         sweep="|".join(MOTION_SWEEPS) or "(?!)",
         cell=r"[a-z_]+~[-0-9.e+]+",
+    # long jobs first, so short ones fill the cores at the end
+    priority: 10
     conda:
         ENV_FILE
     threads: 2
