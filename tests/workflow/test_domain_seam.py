@@ -89,7 +89,7 @@ def test_costs_are_failure_rates_and_the_table_has_every_learner(point_study):
         (work / "results" / "motion" / "seed0" / "problems_summary.json").read_text()
     )
     assert {pool: s["n_problems"] for pool, s in summary.items()} == {
-        "library": 6,
+        "library": 10,  # motion.pools.library_candidates
         "train": 6,
         "test": 6,
     }

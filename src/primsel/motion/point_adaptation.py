@@ -251,6 +251,7 @@ def pair_failure_rates(
     colliding = np.zeros(n, dtype=bool)
     endpoint = np.zeros(n, dtype=bool)
     cap_hits = np.zeros(n, dtype=np.int64)
+    successes = np.zeros(n, dtype=np.int64)
     mean_rounds = np.zeros(n)
     mean_checks = np.zeros(n)
     trials = checks = 0
@@ -288,6 +289,7 @@ def pair_failure_rates(
         trial_seconds += time.perf_counter() - t1
         rates[p] = 1.0 - sum(o[0] for o in out) / n_trials
         cap_hits[p] = sum(o[4] for o in out)
+        successes[p] = sum(bool(o[0]) for o in out)
         mean_rounds[p] = np.mean([o[2] for o in out])
         mean_checks[p] = np.mean([o[3] for o in out])
         trials += n_trials
@@ -296,6 +298,9 @@ def pair_failure_rates(
         "colliding": colliding,
         "endpoint_collisions": endpoint,
         "cap_hits": cap_hits,
+        "successes": successes,
+        # every check here is an exact segment test, so a success is certified as it stands
+        "uncertified_successes": np.zeros(n, dtype=np.int64),
         "mean_rounds": mean_rounds,
         "mean_checks": mean_checks,
         "n_pairs": int(n),
