@@ -24,14 +24,8 @@ import numba
 import numpy as np
 
 from primsel.motion.adaptation import AdaptParams, adaptation_diagnostics, failure_rates, kernel
-from primsel.motion.adaptation.packing import (
-    ObstacleTables,
-    PackedPaths,
-    Pairs,
-    TrialOutcomes,
-    Trials,
-    TrialSettings,
-)
+from primsel.motion.adaptation.driver import pack_pairs
+from primsel.motion.adaptation.packing import TrialOutcomes, Trials, TrialSettings
 from primsel.motion.adaptation.reference import failure_rates_reference
 from primsel.motion.arm import DEFAULT_ARM
 from primsel.motion.planning import plan
@@ -59,11 +53,7 @@ def library(n_primitives: int, seed: int = 0):
 def compare_kernels(paths, problems, prob, prim, n_trials, params, repeats):
     """Run the colliding pairs' trials with both kernels on one thread; print the ratio."""
     lengths = DEFAULT_ARM.lengths
-    used_prob, prob_local = np.unique(prob, return_inverse=True)
-    used_prim, prim_local = np.unique(prim, return_inverse=True)
-    tables = ObstacleTables.stack([problems[i] for i in used_prob], lengths)
-    packed = PackedPaths.build([paths[j] for j in used_prim], params.resolution)
-    pairs = Pairs(prob_local.astype(np.int64), prim_local.astype(np.int64), prob, prim)
+    tables, packed, pairs = pack_pairs(paths, problems, prob, prim, lengths, params.resolution)
     n = prob.size
     free, bad, checks = np.zeros(n, bool), np.zeros(n, bool), np.zeros(n, np.int64)
     kernel.pairs_initially_free(

@@ -11,8 +11,7 @@ from primsel.motion.problems import Problem
 
 
 def _batch(q, problem):
-    tables = ObstacleTables.stack([problem], DEFAULT_ARM.lengths)
-    one = ObstacleTables(*(np.ascontiguousarray(a[0]) for a in tables))
+    one = ObstacleTables.stack([problem], DEFAULT_ARM.lengths).of(0)
     m = q.shape[0]
     Q = np.ascontiguousarray(q.T)
     P = np.zeros((10, m), dtype=np.float32)

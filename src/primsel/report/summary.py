@@ -18,7 +18,7 @@ from primsel.report.conclusions import (
     synthetic_conclusions,
 )
 from primsel.report.extensions import sweep_ordering_markdown
-from primsel.report.planning import costs_statement, library_statement
+from primsel.report.motion_run import costs_statement, library_statement
 from primsel.report.tables import (
     DATASET_LABELS,
     PLANNER_LABELS,

@@ -43,6 +43,45 @@ def _validate_pairs(pair_problem_ids, pair_primitive_ids, n_problems, n_paths, p
     return prob, prim
 
 
+def pack_pairs(paths, problems, prob, prim, lengths, resolution):
+    """The kernel's inputs for pairs (problems[prob[p]], paths[prim[p]]).
+
+    Only what the pairs use is packed, so shards stay cheap; the pairs keep the given ids as
+    the keys of their random numbers.
+
+    Parameters
+    ----------
+    paths, problems : sequence
+        Waypoint paths (m_j, 4) and problems, indexed by ``prim`` and ``prob``.
+    prob, prim : numpy.ndarray
+        int64 (n_pairs,) problem and path ids (validated by the caller).
+    lengths : numpy.ndarray
+        Link lengths (4,).
+    resolution : float
+        Resolution e of the densified paths.
+
+    Returns
+    -------
+    tables : ObstacleTables
+        The used problems' obstacle tables, stacked.
+    packed : PackedPaths
+        The used paths, densified at ``resolution``.
+    pairs : Pairs
+        Local indices into ``tables`` and ``packed``, and the ids as keys.
+    """
+    used_prob, prob_local = np.unique(prob, return_inverse=True)
+    used_prim, prim_local = np.unique(prim, return_inverse=True)
+    tables = ObstacleTables.stack([problems[i] for i in used_prob], lengths)
+    packed = PackedPaths.build([paths[j] for j in used_prim], resolution)
+    pairs = Pairs(
+        np.ascontiguousarray(prob_local, dtype=np.int64),
+        np.ascontiguousarray(prim_local, dtype=np.int64),
+        prob,
+        prim,
+    )
+    return tables, packed, pairs
+
+
 def failure_rates(
     paths: Sequence[np.ndarray | None],
     problems: Sequence[Problem],
@@ -115,17 +154,7 @@ def failure_rates(
     n_pairs = prob.size
     t_start = time.perf_counter()
     lengths = arm.lengths
-    # Only pack what the pairs use, so shards stay cheap; the RNG keys use the global ids.
-    used_prob, prob_local = np.unique(prob, return_inverse=True)
-    used_prim, prim_local = np.unique(prim, return_inverse=True)
-    tables = ObstacleTables.stack([problems[i] for i in used_prob], lengths)
-    packed = PackedPaths.build([paths[j] for j in used_prim], params.resolution)
-    pairs = Pairs(
-        np.ascontiguousarray(prob_local, dtype=np.int64),
-        np.ascontiguousarray(prim_local, dtype=np.int64),
-        prob,
-        prim,
-    )
+    tables, packed, pairs = pack_pairs(paths, problems, prob, prim, lengths, params.resolution)
 
     free = np.zeros(n_pairs, dtype=np.bool_)
     endpoint_bad = np.zeros(n_pairs, dtype=np.bool_)

@@ -1,6 +1,6 @@
 """The summary's clauses on the planned library and the cost matrices, from their summaries."""
 
-from primsel.report.planning import costs_statement, library_statement
+from primsel.report.motion_run import costs_statement, library_statement
 
 PLANNING = {
     "library_size": 100,
