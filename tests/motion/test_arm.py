@@ -106,8 +106,10 @@ def test_motion_check_agrees_with_densified_path(arm, blocking_problem):
 
 
 def test_arm_validation():
-    with pytest.raises(ValueError, match="4 links"):
-        Arm(link_lengths=(0.5, 0.5))
+    with pytest.raises(ValueError, match="2 or more links"):
+        Arm(link_lengths=(0.5,), start=(0.0,), goal=(0.0,))
+    with pytest.raises(ValueError, match="start must have 2 joint angles"):
+        Arm(link_lengths=(0.5, 0.5))  # the default start and goal have 4
     with pytest.raises(ValueError, match="joint limits"):
         Arm(start=(4.0, 0.0, 0.0, 0.0))
     with pytest.raises(ValueError, match="shape"):

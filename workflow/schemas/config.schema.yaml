@@ -178,15 +178,20 @@ properties:
       arm:
         type: object
         additionalProperties: false
-        required: [link_lengths, start, goal]
+        description: "either n_links (the n-link rule of primsel.motion.arm.Arm.with_links) or link_lengths, start and goal (one number per link each); the adaptation kernel supports 4 links"
+        oneOf:
+          - required: [n_links]
+            not: {anyOf: [{required: [link_lengths]}, {required: [start]}, {required: [goal]}]}
+          - required: [link_lengths, start, goal]
+            not: {required: [n_links]}
         properties:
+          n_links: {type: integer, minimum: 2, description: "links of reach 1/n each, start (pi/4, -pi/4, 0, ...), goal (3pi/4, pi/4, 0, ...); 4 is the paper's arm"}
           link_lengths:
             type: array
-            minItems: 4
-            maxItems: 4
+            minItems: 2
             items: {type: number, exclusiveMinimum: 0}
-          start: {type: array, minItems: 4, maxItems: 4, items: {type: number, minimum: -3.141592653589793, maximum: 3.141592653589793}}
-          goal: {type: array, minItems: 4, maxItems: 4, items: {type: number, minimum: -3.141592653589793, maximum: 3.141592653589793}}
+          start: {type: array, minItems: 2, items: {type: number, minimum: -3.141592653589793, maximum: 3.141592653589793}}
+          goal: {type: array, minItems: 2, items: {type: number, minimum: -3.141592653589793, maximum: 3.141592653589793}}
       problems:
         type: object
         additionalProperties: false
@@ -197,6 +202,7 @@ properties:
           box: {type: number, exclusiveMinimum: 0}
           min_radius: {type: number, exclusiveMinimum: 0}
           max_radius: {type: number, exclusiveMinimum: 0}
+          clutter: {type: number, minimum: 0, maximum: 1, description: "optional, 0 when absent (not filled in, so the default config is unchanged): probability that an obstacle is placed near the straight start-goal sweep (planar_arm; docs/motion.md, The n-link arm and clutter)"}
           grid: {type: integer, minimum: 2}
       pools:
         type: object

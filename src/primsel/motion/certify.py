@@ -285,7 +285,7 @@ def _segment_report(path, lengths, cx, cy, r2, link_obs, link_cnt, steps, cleara
 
 
 def _inputs(path, lengths, centres, radii):
-    path = check_path_array(path)
+    path = check_path_array(path, n_links=None)
     lengths = np.ascontiguousarray(lengths, dtype=np.float64)
     if lengths.shape != (path.shape[1],):
         raise ValueError(f"lengths must have shape ({path.shape[1]},), got {lengths.shape}")
@@ -300,9 +300,9 @@ def path_is_certified(
     Parameters
     ----------
     path : array_like
-        Waypoints (m, 4), m >= 2 (rad).
+        Waypoints (m, n), m >= 2 (rad), n the number of links.
     lengths : array_like
-        Link lengths (4,).
+        Link lengths (n,).
     centres, radii : array_like
         Obstacle centres (m, 2) and radii (m,).
 
@@ -314,8 +314,8 @@ def path_is_certified(
     Raises
     ------
     ValueError
-        For an invalid path (:func:`primsel.motion.collision.check_path_array`), lengths of
-        the wrong shape or different numbers of centres and radii.
+        For an invalid path (:func:`primsel.motion.collision.check_path_array`), lengths
+        not of shape (n,) for a path (m, n), or different numbers of centres and radii.
     """
     path, lengths, tables = _inputs(path, lengths, centres, radii)
     return bool(path_certified(path, lengths, *tables))
@@ -329,9 +329,9 @@ def certify_path_report(
     Parameters
     ----------
     path : array_like
-        Waypoints (m, 4), m >= 2 (rad).
+        Waypoints (m, n), m >= 2 (rad), n the number of links.
     lengths : array_like
-        Link lengths (4,).
+        Link lengths (n,).
     centres, radii : array_like
         Obstacle centres (m, 2) and radii (m,).
 

@@ -1,4 +1,4 @@
-"""Geometry of the 4-link planar arm (paper V.B): constants, sine/cosine, kinematics.
+"""Geometry of the planar arm (paper V.B: 4 links; here any n >= 2): constants, kinematics.
 
 The plain numpy statement of the collision geometry is here too (:func:`link_collisions`,
 :func:`segment_hits_np`); the compiled checks that planning and adaptation use are in
@@ -6,8 +6,10 @@ The plain numpy statement of the collision geometry is here too (:func:`link_col
 
 Conventions
 -----------
-* Configurations are relative joint angles ``q = (q0, q1, q2, q3)`` in radians, joint
-  limits ``[-pi, pi]``; the absolute angle of link k is ``q0 + ... + qk``.
+* Configurations of an n-link arm are relative joint angles ``q = (q0, ..., q_{n-1})`` in
+  radians, joint limits ``[-pi, pi]``; the absolute angle of link k is ``q0 + ... + qk``.
+  The number of links is that of the link lengths; :data:`N_LINKS` = 4 is the paper's arm
+  (the default, and the only count the adaptation kernel supports).
 * The base is at the origin; link k runs from joint k to joint k+1.
 * A link collides with a circular obstacle when the distance from its segment to the
   centre is strictly below the radius (exact segment-circle geometry, no sampling).
@@ -24,6 +26,7 @@ import math
 import numba
 import numpy as np
 
+#: Links of the paper's arm (the default arm; the adaptation kernel supports only this count).
 N_LINKS = 4
 JOINT_LIMIT = math.pi
 
@@ -109,62 +112,66 @@ def sincos_np(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return _sincos_impl(x)
 
 
-def as_configs(q: np.ndarray) -> np.ndarray:
-    """Configurations as a float64 array (n, 4).
+def as_configs(q: np.ndarray, n_links: int = N_LINKS) -> np.ndarray:
+    """Configurations as a float64 array (m, n_links).
 
     Parameters
     ----------
     q : array_like
-        Joint angles (rad), (n, 4) or (4,).
+        Joint angles (rad), (m, n_links) or (n_links,).
+    n_links : int
+        Number of joints of a configuration (4, the paper's arm, by default).
 
     Returns
     -------
     numpy.ndarray
-        float64 (n, 4); a single configuration becomes (1, 4).
+        float64 (m, n_links); a single configuration becomes (1, n_links).
 
     Raises
     ------
     ValueError
-        If ``q`` is not of shape (n, 4) or (4,).
+        If ``q`` is not of shape (m, n_links) or (n_links,).
     """
     q = np.asarray(q, dtype=np.float64)
     if q.ndim == 1:
         q = q[None, :]
-    if q.ndim != 2 or q.shape[1] != N_LINKS:
+    if q.ndim != 2 or q.shape[1] != n_links:
         raise ValueError(
-            f"configurations must have shape (n, {N_LINKS}) or ({N_LINKS},), got {q.shape}"
+            f"configurations must have shape (m, {n_links}) or ({n_links},), got {q.shape}"
         )
     return q
 
 
 def joint_positions(q: np.ndarray, lengths: np.ndarray) -> np.ndarray:
-    """Positions of the base and the 4 joint/tip points (same arithmetic as the compiled checker).
+    """Positions of the base and the n joint/tip points (same arithmetic as the compiled checker).
 
     Parameters
     ----------
     q : array_like
-        Joint angles (rad), (n, 4) or (4,).
+        Joint angles (rad), (m, n) or (n,), n the number of links.
     lengths : array_like
-        Link lengths (4,).
+        Link lengths (n,).
 
     Returns
     -------
     numpy.ndarray
-        float64 (n, 5, 2), or (5, 2) for q (4,): point 0 the base, point k+1 the end of link k.
+        float64 (m, n + 1, 2), or (n + 1, 2) for q (n,): point 0 the base, point k+1 the end
+        of link k.
 
     Raises
     ------
     ValueError
-        If ``q`` is not of shape (n, 4) or (4,).
+        If ``q`` is not of shape (m, n) or (n,).
     """
     single = np.asarray(q).ndim == 1
-    q = as_configs(q)
-    lengths = np.asarray(lengths, dtype=np.float64)
-    pts = np.zeros((q.shape[0], N_LINKS + 1, 2))
+    lengths = np.asarray(lengths, dtype=np.float64).reshape(-1)
+    n = lengths.shape[0]
+    q = as_configs(q, n)
+    pts = np.zeros((q.shape[0], n + 1, 2))
     theta = np.zeros(q.shape[0])
     x = np.zeros(q.shape[0])
     y = np.zeros(q.shape[0])
-    for k in range(N_LINKS):
+    for k in range(n):
         theta = theta + q[:, k] if k else q[:, 0].copy()
         s, c = sincos_np(theta)
         x = x + lengths[k] * c
@@ -213,29 +220,30 @@ def link_collisions(
     Parameters
     ----------
     q : array_like
-        Joint angles (rad), (n, 4) or (4,).
+        Joint angles (rad), (p, n) or (n,), n the number of links.
     lengths : array_like
-        Link lengths (4,).
+        Link lengths (n,).
     centres, radii : array_like
         Obstacle centres (m, 2) and radii (m,), m >= 0.
 
     Returns
     -------
     numpy.ndarray
-        bool (n, 4) (n = 1 for q (4,)): True where link k of configuration i collides.
+        bool (p, n) (p = 1 for q (n,)): True where link k of configuration i collides.
 
     Raises
     ------
     ValueError
         For a bad ``q`` shape or different numbers of centres and radii.
     """
-    pts = joint_positions(as_configs(q), lengths)
+    lengths = np.asarray(lengths, dtype=np.float64).reshape(-1)
+    pts = joint_positions(as_configs(q, lengths.shape[0]), lengths)
     centres = np.asarray(centres, dtype=np.float64).reshape(-1, 2)
     radii = np.asarray(radii, dtype=np.float64).reshape(-1)
     if centres.shape[0] != radii.shape[0]:
         raise ValueError(f"{centres.shape[0]} centres but {radii.shape[0]} radii")
     if centres.shape[0] == 0:
-        return np.zeros((pts.shape[0], N_LINKS), dtype=bool)
+        return np.zeros((pts.shape[0], lengths.shape[0]), dtype=bool)
     a = pts[:, :-1, None, :]
     b = pts[:, 1:, None, :]
     c = centres[None, None, :, :]

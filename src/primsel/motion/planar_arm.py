@@ -1,12 +1,16 @@
-"""The paper's motion domain: the 4-link planar arm among discs (``motion.domain: planar_arm``).
+"""The paper's motion domain: the planar arm among discs (``motion.domain: planar_arm``).
 
 A thin adapter: the geometry and checkers are :class:`primsel.motion.arm.Arm`'s, problems,
 features and packing :mod:`primsel.motion.problems`', adaptation
 :mod:`primsel.motion.adaptation`'s. Config: ``motion.arm`` (``link_lengths``, ``start``,
-``goal``) and ``motion.problems`` (obstacle distribution and feature grid).
+``goal``, or ``n_links`` for :meth:`Arm.with_links`) and ``motion.problems`` (obstacle
+distribution, optional ``clutter``, and feature grid).
 
-The arm-only extensions (the collision-count selectors, the adaptation diagnostics) get
-the compiled arm of a domain from :func:`arm_of`, which refuses every other domain.
+The paper's arm has 4 links; the domain plans, verifies, samples and computes features for
+an arm of any n >= 2 links, but the adaptation kernel supports 4 links only, so
+``failure_rates``, ``adapt_once`` and :func:`arm_of` (the arm-only extensions: the
+collision-count selectors, the adaptation diagnostics) refuse another count with a message
+naming ``motion.arm``; :func:`arm_of` also refuses every other domain.
 """
 
 from __future__ import annotations
@@ -30,6 +34,11 @@ from primsel.motion.problems import (
 #: Keys of ``motion.adapt`` that make :class:`~primsel.motion.adaptation.AdaptParams`.
 ADAPT_KEYS = ("resolution", "sigma_deg", "taper", "merge_gap", "max_rounds", "length_cap")
 
+#: The number of links the adaptation kernel (:mod:`primsel.motion.adaptation`) supports.
+KERNEL_LINKS = 4
+
+_EXPLICIT_ARM_KEYS = ("link_lengths", "start", "goal")
+
 
 def make_arm(arm_cfg: Mapping) -> Arm:
     """The arm of a ``motion.arm`` config section.
@@ -37,18 +46,72 @@ def make_arm(arm_cfg: Mapping) -> Arm:
     Parameters
     ----------
     arm_cfg : mapping
-        ``link_lengths``, ``start`` and ``goal`` (lists of 4 numbers).
+        Either ``n_links`` (an integer >= 2: :meth:`Arm.with_links`, the study's n-link
+        rule) or ``link_lengths``, ``start`` and ``goal`` (lists of n numbers each, n >= 2).
 
     Returns
     -------
     Arm
         The arm.
+
+    Raises
+    ------
+    ValueError
+        Naming the ``motion.arm`` key: for both forms at once, a missing or unknown key, a
+        bad ``n_links``, or lengths, start and goal the arm rejects.
     """
-    return Arm(
-        link_lengths=tuple(arm_cfg["link_lengths"]),
-        start=tuple(arm_cfg["start"]),
-        goal=tuple(arm_cfg["goal"]),
-    )
+    unknown = sorted(set(arm_cfg) - {"n_links", *_EXPLICIT_ARM_KEYS})
+    if unknown:
+        raise ValueError(
+            f"motion.arm: unknown keys {unknown}; give n_links or link_lengths, start and goal"
+        )
+    given = [k for k in _EXPLICIT_ARM_KEYS if k in arm_cfg]
+    if "n_links" in arm_cfg:
+        if given:
+            raise ValueError(
+                f"motion.arm: give n_links or {', '.join(_EXPLICIT_ARM_KEYS)}, "
+                f"not both (got n_links and {', '.join(given)})"
+            )
+        n = arm_cfg["n_links"]
+        if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 2:
+            raise ValueError(f"motion.arm.n_links must be an integer >= 2, got {n!r}")
+        return Arm.with_links(int(n))
+    missing = [k for k in _EXPLICIT_ARM_KEYS if k not in arm_cfg]
+    if missing:
+        raise ValueError(
+            f"motion.arm needs n_links or all of link_lengths, start and goal; "
+            f"missing {', '.join(missing)}"
+        )
+    try:
+        return Arm(
+            link_lengths=tuple(arm_cfg["link_lengths"]),
+            start=tuple(arm_cfg["start"]),
+            goal=tuple(arm_cfg["goal"]),
+        )
+    except (TypeError, ValueError) as err:
+        raise ValueError(f"motion.arm: {err}") from err
+
+
+def check_kernel_links(arm: Arm, what: str) -> None:
+    """Refuse an arm the 4-link adaptation kernel cannot run.
+
+    Parameters
+    ----------
+    arm : Arm
+        The arm.
+    what : str
+        What needs the kernel, for the message (e.g. ``"adaptation"``).
+
+    Raises
+    ------
+    ValueError
+        If the arm does not have :data:`KERNEL_LINKS` links, naming ``motion.arm``.
+    """
+    if arm.n_links != KERNEL_LINKS:
+        raise ValueError(
+            f"{what}: the adaptation kernel supports {KERNEL_LINKS} links; motion.arm gives "
+            f"{arm.n_links}"
+        )
 
 
 def make_sampler(arm: Arm, problems_cfg: Mapping) -> ProblemSampler:
@@ -59,13 +122,26 @@ def make_sampler(arm: Arm, problems_cfg: Mapping) -> ProblemSampler:
     arm : Arm
         The arm whose start and goal no obstacle may touch.
     problems_cfg : mapping
-        ``min_obstacles``, ``max_obstacles``, ``box``, ``min_radius``, ``max_radius``.
+        ``min_obstacles``, ``max_obstacles``, ``box``, ``min_radius``, ``max_radius`` and
+        optionally ``clutter`` (a number in [0, 1], default 0: see :class:`ProblemSampler`).
 
     Returns
     -------
     ProblemSampler
         The sampler.
+
+    Raises
+    ------
+    ValueError
+        If ``clutter`` is not a number in [0, 1] (naming ``motion.problems.clutter``).
     """
+    clutter = problems_cfg.get("clutter", 0.0)
+    if (
+        isinstance(clutter, bool)
+        or not isinstance(clutter, int | float)
+        or not 0.0 <= clutter <= 1.0
+    ):
+        raise ValueError(f"motion.problems.clutter must be a number in [0, 1], got {clutter!r}")
     return ProblemSampler(
         arm=arm,
         min_obstacles=problems_cfg["min_obstacles"],
@@ -73,6 +149,7 @@ def make_sampler(arm: Arm, problems_cfg: Mapping) -> ProblemSampler:
         box=problems_cfg["box"],
         min_radius=problems_cfg["min_radius"],
         max_radius=problems_cfg["max_radius"],
+        clutter=float(clutter),
     )
 
 
@@ -161,7 +238,7 @@ class PlanarArmDomain(DiscProblemDomain):
 
     @property
     def state_dim(self) -> int:
-        """4 joint angles."""
+        """The arm's number of joints."""
         return self.arm.state_dim
 
     @property
@@ -202,7 +279,7 @@ class PlanarArmDomain(DiscProblemDomain):
         Parameters
         ----------
         path : numpy.ndarray
-            Waypoints (m, 4).
+            Waypoints (m, n), n the arm's links.
         problem : Problem
             The obstacles.
         resolution : float
@@ -319,7 +396,13 @@ class PlanarArmDomain(DiscProblemDomain):
         -------
         (numpy.ndarray, dict)
             Rates and stats, see :meth:`primsel.motion.domain.MotionDomain.failure_rates`.
+
+        Raises
+        ------
+        ValueError
+            For an arm of other than 4 links (:func:`check_kernel_links`).
         """
+        check_kernel_links(self.arm, "adaptation costs")
         return failure_rates(
             paths,
             problems,
@@ -354,7 +437,13 @@ class PlanarArmDomain(DiscProblemDomain):
         -------
         (bool, numpy.ndarray, int, int)
             Success, the adapted dense path, rounds, configuration checks.
+
+        Raises
+        ------
+        ValueError
+            For an arm of other than 4 links (:func:`check_kernel_links`).
         """
+        check_kernel_links(self.arm, "adaptation")
         return adapt_once(
             path,
             problem,
@@ -378,7 +467,7 @@ class PlanarArmDomain(DiscProblemDomain):
         problem : Problem
             A library problem.
         path : numpy.ndarray
-            Its path (m, 4); the figure draws the arm at 6 of its waypoints.
+            Its path (m, n); the figure draws the arm at 6 of its waypoints.
 
         Returns
         -------
@@ -419,14 +508,15 @@ def arm_of(robot, needed_by: str) -> Arm:
     Raises
     ------
     ValueError
-        If ``robot`` is another motion domain.
+        If ``robot`` is another motion domain, or an arm of other than 4 links (the
+        extensions run on the 4-link compiled checks, :func:`check_kernel_links`).
     TypeError
         If ``robot`` is neither an arm nor a domain.
     """
-    if isinstance(robot, Arm):
-        return robot
-    if isinstance(robot, PlanarArmDomain):
-        return robot.arm
+    if isinstance(robot, Arm | PlanarArmDomain):
+        arm = robot if isinstance(robot, Arm) else robot.arm
+        check_kernel_links(arm, needed_by)
+        return arm
     name = getattr(robot, "name", None)
     if isinstance(name, str):
         raise ValueError(

@@ -33,11 +33,7 @@ class Problem:
     n_rejected: int = 0
 
     def __post_init__(self):
-        centres = (
-            np.asarray(self.centres, dtype=np.float64).reshape(-1, 2)
-            if np.size(self.centres)
-            else np.zeros((0, 2))
-        )
+        centres = np.asarray(self.centres, dtype=np.float64).reshape(-1, 2)
         radii = np.asarray(self.radii, dtype=np.float64).reshape(-1)
         if centres.shape[0] != radii.shape[0]:
             raise ValueError(f"{centres.shape[0]} centres but {radii.shape[0]} radii")
@@ -66,7 +62,11 @@ class ProblemSampler:
       the arm's reach of 1.0, so obstacles can also sit just outside the reach);
     * radii uniform in ``[0.05, 0.25]`` (from a fifth of a link to a whole link length);
     * an obstacle touching the arm at the start or goal configuration is redrawn
-      (centre and radius both), at most ``max_redraws`` times per obstacle.
+      (centre and radius both), at most ``max_redraws`` times per obstacle;
+    * ``clutter`` (default 0, not from the paper): the probability that an obstacle is placed
+      near the straight start-goal sweep instead (centre :meth:`Arm.sweep_point` at uniform
+      s, u plus an offset uniform in ``[-r, r]^2``, clipped to the box), so the straight
+      path is rarely free; at 0 nothing extra is drawn (the problems without the option).
     """
 
     arm: Arm = Arm()
@@ -76,6 +76,7 @@ class ProblemSampler:
     min_radius: float = 0.05
     max_radius: float = 0.25
     max_redraws: int = 10_000
+    clutter: float = 0.0
 
     def __post_init__(self):
         if not 0 <= self.min_obstacles <= self.max_obstacles:
@@ -89,24 +90,26 @@ class ProblemSampler:
             )
         if not self.box > 0:
             raise ValueError(f"box must be positive, got {self.box}")
+        if not 0.0 <= self.clutter <= 1.0:
+            raise ValueError(f"clutter must be in [0, 1], got {self.clutter}")
+
+    def _near_sweep(self, g: np.random.Generator, radius: float) -> np.ndarray:
+        c = self.arm.sweep_point(g.uniform(), g.uniform()) + g.uniform(-radius, radius, size=2)
+        return np.clip(c, -self.box, self.box)
 
     def _touches_start_or_goal(self, centre: np.ndarray, radius: float) -> bool:
         q = np.stack([self.arm.start_q, self.arm.goal_q])
-        return bool(
-            np.any(link_collisions(q, self.arm.lengths, centre[None, :], np.array([radius])))
-        )
+        hits = link_collisions(q, self.arm.lengths, centre[None, :], np.array([radius]))
+        return bool(np.any(hits))
 
     def sample(self, seed: int, pool: str, problem_id: int) -> Problem:
         """The problem ``problem_id`` of pool ``pool`` under ``seed`` (deterministic).
 
         Parameters
         ----------
-        seed : int
-            The study's seed.
-        pool : str
-            The stream name of the pool ("library", "train", "test").
-        problem_id : int
-            The problem's index in its pool (>= 0).
+        seed, pool, problem_id : int, str, int
+            The study's seed, the pool's stream name ("library", "train", "test") and the
+            problem's index in its pool (>= 0).
 
         Returns
         -------
@@ -124,6 +127,8 @@ class ProblemSampler:
             min_radius=self.min_radius,
             max_radius=self.max_radius,
             max_redraws=self.max_redraws,
+            near=self._near_sweep if self.clutter > 0 else None,
+            near_fraction=self.clutter,
         )
 
     def sample_many(self, seed: int, pool: str, problem_ids: Sequence[int]) -> list[Problem]:
@@ -131,10 +136,8 @@ class ProblemSampler:
 
         Parameters
         ----------
-        seed : int
-            The study's seed.
-        pool : str
-            The stream name of the pool.
+        seed, pool : int, str
+            The study's seed and the pool's stream name.
         problem_ids : sequence of int
             Indices in the pool (>= 0), e.g. ``range(n)``; each problem depends only on its id.
 
@@ -173,6 +176,8 @@ def draw_discs(
     min_radius: float = 0.05,
     max_radius: float = 0.25,
     max_redraws: int = 10_000,
+    near: Callable[[np.random.Generator, float], np.ndarray] | None = None,
+    near_fraction: float = 0.0,
 ) -> Problem:
     """Draw one disc problem from ``primsel.seeding.rng(seed, pool, problem_id)``.
 
@@ -189,6 +194,10 @@ def draw_discs(
         ``blocked(centre (2,), radius) -> bool``: True for an obstacle that must be redrawn.
     min_obstacles, max_obstacles, box, min_radius, max_radius, max_redraws
         The distribution, see above.
+    near, near_fraction : callable or None, float
+        ``near(generator, radius) -> centre (2,)``: with it and ``near_fraction > 0``, one
+        uniform draw per obstacle makes it, with probability ``near_fraction``, a near
+        obstacle: radius drawn first, centre ``near(generator, radius)``, in every redraw.
 
     Returns
     -------
@@ -210,9 +219,14 @@ def draw_discs(
     radii = np.zeros(m)
     rejected = 0
     for j in range(m):
+        close = near is not None and near_fraction > 0 and g.uniform() < near_fraction
         for _ in range(max_redraws):
-            c = g.uniform(-box, box, size=2)
-            r = float(g.uniform(min_radius, max_radius))
+            if close:
+                r = float(g.uniform(min_radius, max_radius))
+                c = near(g, r)
+            else:
+                c = g.uniform(-box, box, size=2)
+                r = float(g.uniform(min_radius, max_radius))
             if not blocked(c, r):
                 break
             rejected += 1
@@ -382,7 +396,7 @@ def pack_paths(paths: Sequence[np.ndarray | None], dim: int = 4) -> dict[str, np
         Waypoint paths of ``dim``-dimensional states; ``None`` (an unsolved problem) is
         stored as an empty path.
     dim : int
-        State dimension (4 for the planar arm).
+        State dimension (the number of links for the planar arm; 4 by default).
 
     Returns
     -------
