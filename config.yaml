@@ -127,29 +127,33 @@ figure1:
 # Ablation sweeps (synthetic study): each varies one parameter of one dataset over a list of
 # values; results/sweeps/{sweep}/{param}~{value}/ holds one cell, results/sweeps/{sweep}/ the
 # combined table and plot. Parameters: eps, alpha, noise_dims, n_train, n_test,
-# edge_fraction, mu, margin, reg, max_iter. Adding a value runs only its cell.
+# edge_fraction, mu, margin, reg, max_iter. Adding a value runs only its cell. Each sweep
+# carries the trivial baselines (random, the constant choice, a ridge cost regression).
 # Give sweeps in a --configfile (lists given with --config arrive as strings).
 sweeps:
   eps:
     dataset: noisy
     param: eps
     values: [0.0, 0.05, 0.1, 0.2, 0.5]
-    learners: [euclidean, direct_global, covariance_local, kissme_local, lmnn_global, lmnn_local]
+    learners: [random, euclidean, direct_global, covariance_local, kissme_local, lmnn_global, lmnn_local,
+               constant, cost_ridge]
   alpha:
     dataset: basic
     param: alpha
     values: [1.0, 2.0, 3.0, 5.0, 8.0]
-    learners: [euclidean, direct_global, covariance_local, kissme_local, lmnn_global, lmnn_local]
+    learners: [random, euclidean, direct_global, covariance_local, kissme_local, lmnn_global, lmnn_local,
+               constant, cost_ridge]
   n_train:
     dataset: noisy
     param: n_train
     values: [100, 300, 1000, 3000]
-    learners: [euclidean, direct_global, covariance_local, kissme_local, lmnn_global, lmnn_local]
+    learners: [random, euclidean, direct_global, covariance_local, kissme_local, lmnn_global, lmnn_local,
+               constant, cost_ridge]
   lmnn_mu:
     dataset: noisy
     param: mu
     values: [0.1, 0.5, 0.9]
-    learners: [euclidean, lmnn_global, lmnn_local]
+    learners: [random, euclidean, lmnn_global, lmnn_local, constant, cost_ridge]
 
 # Sweeps of the motion study's adaptation settings: each value recomputes the adaptation
 # costs of the first n_train / n_test problems against the study's library (the study's own
@@ -183,7 +187,7 @@ motion:
     grid: 10                # feature grid: grid x grid vertices (d = 100)
   pools:
     library: 100            # primitives in the library (first solved distinct, in id order)
-    library_candidates: 360 # candidates planned: the pool holds the first solved ones, enough
+    library_candidates: 330 # candidates planned: the pool holds the first solved ones, enough
                             # for the largest library of motion.scaling (>= its sizes); about
                             # a third of the candidates leave the straight start-goal motion
                             # free and so all get that one path (skipped as repeats)

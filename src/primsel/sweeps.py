@@ -24,11 +24,19 @@ from __future__ import annotations
 
 import inspect
 import logging
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 
+import numpy as np
+import pandas as pd
+
+from primsel.extensions.intervals import (
+    paired_comparison_columns,
+    per_problem_regret,
+    seed_paired_difference,
+)
 from primsel.selection.evaluation import evaluate
 from primsel.selection.nearfar import near_far_split
-from primsel.selection.registry import make_selector, selector_class
+from primsel.selection.registry import COST_PREDICTORS, make_selector, selector_class
 from primsel.synthetic.datasets import SyntheticSpec, make_synthetic
 
 log = logging.getLogger(__name__)
@@ -134,6 +142,7 @@ def evaluate_cell(
     eps: float,
     learner_params: dict[str, dict],
     train_cost_key: str = "train_cost",
+    intervals: Mapping | None = None,
 ) -> list[dict]:
     """Fit and evaluate every learner of a cell on each of its datasets.
 
@@ -149,16 +158,23 @@ def evaluate_cell(
     train_cost_key : str
         Costs the training loss is measured on: ``train_cost_full`` in the synthetic study
         (every training cost is known), ``train_cost`` in the motion study.
+    intervals : mapping, optional
+        ``level``, ``n_resamples``, ``seed``: add, per dataset, the paired bootstrap over its
+        test problems (:func:`~primsel.extensions.intervals.paired_comparison_columns`:
+        the test loss's interval and the differences against Euclidean, the constant
+        choice and the best cost predictor present). For a study of one replicate (the
+        motion sweeps), where no spread over seeds exists.
 
     Returns
     -------
     list of dict
-        One record per (seed, learner): ``learner``, ``seed`` and
-        :func:`~primsel.selection.evaluation.evaluate`'s columns.
+        One record per (seed, learner): ``learner``, ``seed``,
+        :func:`~primsel.selection.evaluation.evaluate`'s columns and the interval columns.
     """
     records = []
     for seed, data in datasets:
         split = near_far_split(data["train_cost"], eps)
+        regrets, first = {}, len(records)
         for name, params in learner_params.items():
             sel = make_selector(name, **params).fit(
                 data["primitives"], data["train_X"], data["train_cost"], split=split
@@ -167,5 +183,81 @@ def evaluate_cell(
                 sel, data["train_X"], data[train_cost_key], data["test_X"], data["test_cost"]
             )
             records.append({"learner": name, "seed": int(seed), **res})
+            regrets[name] = per_problem_regret(data["test_cost"], sel.select(data["test_X"]))
             log.info("seed %d, %s: test loss %.4f", seed, name, res["test_loss"])
+        if intervals is not None:
+            cols = paired_comparison_columns(regrets, best_of=COST_PREDICTORS, **dict(intervals))
+            for rec in records[first:]:
+                rec.update(cols[rec["learner"]])
     return records
+
+
+def sweep_table(evals: pd.DataFrame, level: float) -> pd.DataFrame:
+    """A sweep's table: test loss per (learner, value), with an interval and a comparison.
+
+    With several seeds (the synthetic sweeps) the interval is the Student-t interval of
+    the mean over seeds and the comparison the seed-paired difference against Euclidean;
+    with one seed (the motion sweeps) both are the cell's paired bootstrap over its test
+    problems (:func:`evaluate_cell` with ``intervals``), the comparison against the
+    constant choice.
+
+    Parameters
+    ----------
+    evals : pandas.DataFrame
+        The cells' ``evals.csv`` rows: ``param``, ``value``, ``learner``, ``seed``,
+        ``test_loss`` and, for a motion sweep, the interval columns.
+    level : float
+        Coverage of the seed intervals (the bootstrap's is set where the cells ran).
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``param``, ``learner``, ``value``, ``test_loss_mean``, ``test_loss_std``,
+        ``n_seeds``, ``test_loss_lo``, ``test_loss_hi``, ``reference``, ``diff``,
+        ``diff_lo``, ``diff_hi`` and ``beats`` (the difference's interval below zero);
+        rows in the cells' learner order, then value order.
+    """
+    rows = []
+    for (learner, value), g in evals.groupby(["learner", "value"], sort=False):
+        loss = g.sort_values("seed")["test_loss"].to_numpy(dtype=float)
+        row = {"param": g["param"].iloc[0], "learner": learner, "value": value}
+        row |= {"test_loss_mean": float(loss.mean()), "n_seeds": int(loss.size)}
+        row["test_loss_std"] = float(loss.std(ddof=1)) if loss.size > 1 else 0.0
+        if loss.size > 1:
+            ref = "euclidean" if "euclidean" in set(evals["learner"]) else None
+            # the t interval of the mean: the paired difference against zero
+            half = seed_paired_difference(loss, np.zeros_like(loss), level=level)
+            row |= {"test_loss_lo": half["diff_lo"], "test_loss_hi": half["diff_hi"]}
+            if ref is not None:
+                other = evals[(evals["learner"] == ref) & (evals["value"] == value)]
+                b = other.sort_values("seed")["test_loss"].to_numpy(dtype=float)
+                d = seed_paired_difference(loss, b, level=level)
+                row |= {"reference": ref} | {k: d[k] for k in ("diff", "diff_lo", "diff_hi")}
+                row["beats"] = d["beats"]
+        elif "test_loss_lo" in g.columns:
+            rec = g.iloc[0]
+            ref = "constant" if "diff_vs_constant" in g.columns else "euclidean"
+            row |= {"test_loss_lo": rec["test_loss_lo"], "test_loss_hi": rec["test_loss_hi"]}
+            if f"diff_vs_{ref}" in g.columns:
+                row |= {
+                    "reference": ref,
+                    "diff": rec[f"diff_vs_{ref}"],
+                    "diff_lo": rec[f"diff_vs_{ref}_lo"],
+                    "diff_hi": rec[f"diff_vs_{ref}_hi"],
+                    "beats": bool(rec[f"beats_{ref}"]),
+                }
+        rows.append(row)
+    table = pd.DataFrame(rows)
+    for col in ("test_loss_lo", "test_loss_hi", "diff", "diff_lo", "diff_hi"):
+        if col not in table:
+            table[col] = np.nan
+    if "reference" not in table:
+        table["reference"] = ""
+    if "beats" not in table:
+        table["beats"] = False
+    table["reference"] = table["reference"].fillna("")
+    table["beats"] = table["beats"].fillna(False).astype(bool)
+    cols = ["param", "learner", "value", "test_loss_mean", "test_loss_std", "n_seeds"]
+    return table[
+        cols + ["test_loss_lo", "test_loss_hi", "reference", "diff", "diff_lo", "diff_hi", "beats"]
+    ]

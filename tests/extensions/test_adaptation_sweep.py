@@ -5,7 +5,17 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from primsel.extensions.adaptation_sweep import first_problems, motion_cell_setup
+from primsel.extensions.adaptation_sweep import (
+    first_problems,
+    is_study_setting,
+    motion_cell_data,
+    motion_cell_setup,
+    study_cell_data,
+)
+from primsel.motion.costs import cost_pairs, cost_shard
+from primsel.motion.domain import as_domain
+from primsel.motion.problems import pack_paths, pack_problems
+from primsel.motion.study import pool_problems
 
 ADAPT = {
     "resolution": 0.05,
@@ -46,3 +56,77 @@ def test_first_problems_cuts_every_pool_array():
     assert cut["train_centres"].shape == (3, 2, 2) and cut["grid"] is arrays["grid"]
     with pytest.raises(ValueError, match=r"n_test must lie in \[1, 5\]"):
         first_problems(arrays, 3, 6)
+
+
+def test_only_the_study_settings_count_as_the_study_cell():
+    assert is_study_setting("max_rounds", 25, ADAPT, 100, 20)
+    assert is_study_setting("max_rounds", 25.0, ADAPT, 100, 20)
+    assert not is_study_setting("max_rounds", 50, ADAPT, 100, 20)
+    assert is_study_setting("n_trials", 100, ADAPT, 100, 20)
+    assert not is_study_setting("edges_per_problem", 5, ADAPT, 100, 20)
+
+
+def _problem_arrays(problems, n_train):
+    out = {"grid": np.zeros((4, 2))}
+    for split, chunk in (("train", problems[:n_train]), ("test", problems[n_train:])):
+        for key, v in pack_problems(chunk).items():
+            out[f"{split}_{key}"] = v
+        out[f"{split}_X"] = np.arange(len(chunk) * 3.0).reshape(len(chunk), 3)
+    return out
+
+
+def test_the_study_cell_assembled_from_its_shards_equals_the_cell_computed(tiny_library):
+    """The reuse is exact: computing the cell at the study's settings gives the same arrays."""
+    paths, problems = tiny_library
+    adapt = {**ADAPT, "max_rounds": 8}
+    arrays = _problem_arrays(problems, 8)  # 8 training, 4 test problems
+    library = {
+        "candidate_ids": np.arange(len(paths), dtype=np.int64),
+        "X": np.arange(len(paths) * 3.0).reshape(len(paths), 3),
+        **{f"problem_{k}": v for k, v in pack_problems(problems[:4]).items()},
+        **pack_paths(paths),
+    }
+    domain = as_domain(None)
+    shards = {}
+    for split, n in (("train", 8), ("test", 4)):
+        prob, prim = cost_pairs(split, 3, n, len(paths), 2)
+        halves = (slice(0, prob.size // 2), slice(prob.size // 2, None))
+        shards[split] = [
+            cost_shard(
+                paths,
+                pool_problems(arrays, split),
+                prob[h],
+                prim[h],
+                split=split,
+                seed=3,
+                n_trials=6,
+                params=domain.adapt_params(adapt),
+            )
+            for h in halves
+        ]
+    reused, summary, timing = study_cell_data(
+        arrays,
+        library,
+        [a for a, _ in shards["train"]],
+        [a for a, _ in shards["test"]],
+        [t for _, t in shards["train"]],
+        [t for _, t in shards["test"]],
+        n_train=5,
+        n_test=3,
+    )
+    computed, summary2, _ = motion_cell_data(
+        arrays,
+        library,
+        adapt=adapt,
+        n_trials=6,
+        edges_per_problem=2,
+        n_train=5,
+        n_test=3,
+        seed=3,
+    )
+    assert reused.keys() == computed.keys() and summary == summary2
+    for key in computed:
+        np.testing.assert_array_equal(reused[key], computed[key], err_msg=key)
+    assert reused["test_cost"].shape == (3, 4) and timing["from_study_shards"]
+    # a graded comparison: some pairs collide and are neither always nor never adapted
+    assert np.any((computed["test_cost"] > 0) & (computed["test_cost"] < 1))

@@ -11,7 +11,7 @@ from primsel.extensions.scaling import (
     size_reaching,
 )
 from primsel.selection import EuclideanSelector
-from primsel.selection.evaluation import selection_time_per_query
+from primsel.selection.evaluation import recorded_selection_time, selection_time_per_query
 
 
 def test_selection_time_per_query(rng):
@@ -25,6 +25,34 @@ def test_selection_time_per_query(rng):
         selection_time_per_query(sel, X, repeats=0)
     with pytest.raises(TypeError, match="select"):
         selection_time_per_query(object(), X)
+
+
+class _CountingSelector:
+    def __init__(self):
+        self.calls = 0
+
+    def select(self, X):
+        self.calls += 1
+        return np.zeros(len(X), dtype=int)
+
+
+def test_a_table_reuses_the_fit_jobs_timing_of_the_same_queries(rng):
+    X = rng.random((10, 4))
+    sel = _CountingSelector()
+    recorded = selection_time_per_query(sel, X, repeats=2)
+    assert recorded["repeats"] == 2 and sel.calls == 1 + 2 + 2 * 10
+    sel.calls = 0
+    assert recorded_selection_time({"selection_timing": recorded}, sel, X, 2) == recorded
+    assert sel.calls == 0
+    # other queries or repeats, or no record: measured again
+    for record, queries, repeats in (
+        ({}, X, 2),
+        ({"selection_timing": recorded}, X[:5], 2),
+        ({"selection_timing": recorded}, X, 3),
+    ):
+        sel.calls = 0
+        t = recorded_selection_time(record, sel, queries, repeats)
+        assert sel.calls > 0 and t["n_queries"] == len(queries) and t["repeats"] == repeats
 
 
 def test_linear_time_model_and_crossovers():

@@ -7,6 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from scipy import stats
 
 from primsel.selection.registry import LABELS, SELECTORS
 from workflow.utils import REPO
@@ -170,6 +171,8 @@ def test_online_rates_are_those_of_the_runs(built, summary):
 
 
 def test_sweep_cells_are_means_over_seeds_of_the_cell_evaluations(built, summary):
+    """Each cell: the mean over seeds and its Student-t interval, from the cell's evals."""
+    level = TINY.get("intervals", {}).get("level", 0.9)  # the schema default
     rows = first_table(summary, "### `eps`")
     sweep = TINY["sweeps"]["eps"]
     for col, value in enumerate(sweep["values"]):
@@ -177,7 +180,23 @@ def test_sweep_cells_are_means_over_seeds_of_the_cell_evaluations(built, summary
         for learner in sweep["learners"]:
             losses = cell.loc[cell["learner"] == learner, "test_loss"].to_numpy()
             assert len(losses) == len(TINY["synthetic"]["seeds"])
-            expected = f"{losses.mean():.3f} ± {losses.std(ddof=1):.3f}"
+            n, mean = losses.size, losses.mean()
+            half = stats.t.ppf(0.5 + level / 2, n - 1) * losses.std(ddof=1) / np.sqrt(n)
+            expected = f"{mean:.3f} [{mean - half:.3f}, {mean + half:.3f}]"
+            assert rows[row_label(learner)][col] == expected
+
+
+def test_motion_sweep_cells_carry_the_bootstrap_over_their_test_problems(built, summary):
+    rows = first_table(summary, "### `adapt_budget`")
+    sweep = TINY["motion_sweeps"]["adapt_budget"]
+    for col, value in enumerate(sweep["values"]):
+        cell = pd.read_csv(
+            built / "results" / "sweeps" / "adapt_budget" / f"max_rounds~{value}" / "evals.csv"
+        )
+        for learner in sweep["learners"]:
+            r = cell[cell["learner"] == learner].iloc[0]
+            assert r["test_loss_lo"] <= r["test_loss"] <= r["test_loss_hi"]
+            expected = f"{r['test_loss']:.3f} [{r['test_loss_lo']:.3f}, {r['test_loss_hi']:.3f}]"
             assert rows[row_label(learner)][col] == expected
 
 

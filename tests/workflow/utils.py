@@ -134,10 +134,11 @@ def result_files(workdir: Path) -> list[Path]:
 
 def _without_timings(text: bytes) -> dict:
     """An eval.json without its wall times (``fit_seconds``, ``select_seconds``,
-    ``fit_report.*_seconds``)."""
+    ``selection_timing``, ``fit_report.*_seconds``)."""
     j = json.loads(text)
     j.pop("fit_seconds", None)
     j.pop("select_seconds", None)
+    j.pop("selection_timing", None)
     if isinstance(j.get("fit_report"), dict):
         j["fit_report"] = {k: v for k, v in j["fit_report"].items() if not k.endswith("_seconds")}
     return j

@@ -165,6 +165,8 @@ def motion_cost_files(split, kind):
 import pandas as pd  # noqa: E402
 from snakemake.utils import Paramspace  # noqa: E402
 
+from primsel.extensions.adaptation_sweep import is_study_setting  # noqa: E402
+
 SWEEPS = {
     **{n: {**s, "study": "synthetic"} for n, s in (config.get("sweeps") or {}).items()},
     **{
@@ -198,8 +200,8 @@ def sweep_cell_setup(wildcards):
             name: config["learner_params"].get(name, {}) for name in sweep["learners"]
         },
     }
-    if sweep["study"] == "motion":
-        return {**setup, "seed": MOTION_SEEDS[0]}
+    if sweep["study"] == "motion":  # one replicate: intervals over its test problems
+        return {**setup, "seed": MOTION_SEEDS[0], "intervals": INTERVALS}
     dataset = {
         **SYN["datasets"][sweep["dataset"]],
         "n_primitives": SYN["n_primitives"],
@@ -248,6 +250,32 @@ def motion_sweep_data_setup(wildcards):
         "n_trials": MOTION["adapt"]["n_trials"],
         "edges_per_problem": MOTION["edges_per_problem"],
     }
+
+
+def sweep_cell_is_study(wildcards):
+    """Whether a motion sweep cell's settings are the study's own (its costs are then
+    assembled from the study's cost shards instead of computed again)."""
+    s = motion_sweep_data_setup(wildcards)
+    return is_study_setting(
+        s["param"], s["value"], s["adapt"], s["n_trials"], s["edges_per_problem"]
+    )
+
+
+def motion_sweep_data_input(wildcards):
+    """Inputs of a motion sweep cell's costs: the study's pools and library, and for the
+    cell at the study's own settings its cost shards too."""
+    src = f"results/motion/seed{MOTION_SEEDS[0]}"
+    files = {
+        "problems": f"{src}/problems.npz",
+        "library": f"{src}/library.npz",
+        "code": pkg("extensions.adaptation_sweep", *MOTION_CODE),
+    }
+    if sweep_cell_is_study(wildcards):
+        seed = {"seed": MOTION_SEEDS[0]}
+        for split in ("train", "test"):
+            for kind, key in (("costs", split), ("timing", f"{split}_timing")):
+                files[key] = [f.format(**seed) for f in motion_cost_files(split, kind)]
+    return files
 
 
 def sweep_targets():

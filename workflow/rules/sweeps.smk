@@ -1,14 +1,13 @@
 # Stage: parameter sweeps of either study (snakemake.utils.Paramspace), one folder per
 # cell, results/sweeps/{sweep}/{param}~{value}/: a motion cell first computes its costs
-# (motion_sweep_data), then every cell fits and evaluates the sweep's learners
+# (motion_sweep_data; the cell at the study's own settings takes them from the study's
+# cost shards), then every cell fits and evaluates the sweep's learners
 # (sweep_cell), and each sweep has one table and plot (sweep_table).
 
 
 rule motion_sweep_data:
     input:
-        problems=f"results/motion/seed{MOTION_SEEDS[0]}/problems.npz",
-        library=f"results/motion/seed{MOTION_SEEDS[0]}/library.npz",
-        code=pkg("extensions.adaptation_sweep", *MOTION_CODE),
+        unpack(motion_sweep_data_input),
     output:
         data="results/sweeps/{sweep}/{cell}/data.npz",
         summary="results/sweeps/{sweep}/{cell}/costs_summary.json",
@@ -24,7 +23,8 @@ rule motion_sweep_data:
     priority: 10
     conda:
         ENV_FILE
-    threads: 2
+    # the cell at the study's own settings only assembles the study's cost shards
+    threads: lambda wc: 1 if sweep_cell_is_study(wc) else 2
     params:
         setup=motion_sweep_data_setup,
     script:
@@ -59,7 +59,7 @@ rule sweep_table:
             sweep=wc.sweep,
             cell=list(SWEEP_CELLS[wc.sweep]),
         ),
-        code=pkg("report.tables", "report.plots"),
+        code=pkg("sweeps", "report.extensions", "report.tables", "report.plots"),
     output:
         csv="results/sweeps/{sweep}/table.csv",
         md="results/sweeps/{sweep}/table.md",
@@ -80,5 +80,6 @@ rule sweep_table:
         param=lambda wc: SWEEPS[wc.sweep]["param"],
         values=lambda wc: list(SWEEP_CELLS[wc.sweep].values()),
         dataset=sweep_subject,
+        level=INTERVALS["level"],
     script:
         "../scripts/sweep_table.py"

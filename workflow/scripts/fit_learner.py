@@ -34,7 +34,7 @@ for i, (seed, data_path, split_path, eval_path, model_path) in enumerate(files, 
         data["test_X"][: snakemake.params.timing["queries"]],
         snakemake.params.timing["repeats"],
     )
-    result.update(select_seconds=timing["single_median_s"])
+    result.update(select_seconds=timing["single_median_s"], selection_timing=timing)
     selector.save(model_path)
     write_json(eval_path, result)
     log.info(

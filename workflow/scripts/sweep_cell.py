@@ -17,11 +17,13 @@ if s["study"] == "synthetic":
     log.info("%s = %s: spec %s, eps %s", s["param"], s["value"], spec, eps)
     datasets = synthetic_datasets(spec, s["seeds"])
     train_cost_key = "train_cost_full"
+    intervals = None  # ten seeds: the table's interval is over seeds
 else:  # the motion study: the cell's costs were computed by its data job
     eps, learner_params = s["eps"], s["learner_params"]
     datasets = [(s["seed"], load_npz(snakemake.input.data[0]))]
     train_cost_key = "train_cost"
-records = evaluate_cell(datasets, eps, learner_params, train_cost_key)
+    intervals = s["intervals"]  # one replicate: a paired bootstrap over its test problems
+records = evaluate_cell(datasets, eps, learner_params, train_cost_key, intervals)
 df = pd.DataFrame.from_records(records)
 df.insert(0, "value", s["value"])
 df.insert(0, "param", s["param"])

@@ -5,7 +5,9 @@ first ``n_train`` training and ``n_test`` test problems of the study (the costs 
 expensive part) against the study's library; :func:`primsel.sweeps.evaluate_cell` then fits
 and evaluates the sweep's learners. Pairs are drawn and seeded exactly as in the study
 (:func:`primsel.motion.costs.cost_pairs`, random numbers keyed by problem, primitive and
-trial), so the cell at the study's own value reproduces the study's costs on those problems.
+trial), so the cell at the study's own value reproduces the study's costs on those problems:
+that cell is assembled from the study's cost shards (:func:`study_cell_data`) instead of
+being computed again (:func:`is_study_setting` tells which cell it is).
 
 Sweepable: the adaptation settings ``max_rounds`` (the budget), ``sigma_deg``, ``taper``,
 ``merge_gap``, ``length_cap``; ``n_trials`` (trials per pair); ``edges_per_problem`` (|D|).
@@ -22,7 +24,7 @@ import logging
 import numpy as np
 
 from primsel.config_checks import MOTION_INTEGER_PARAMS
-from primsel.motion.costs import assemble_data, cost_pairs, cost_shard
+from primsel.motion.costs import assemble_data, cost_pairs, cost_shard, cost_timing_summary
 from primsel.motion.domain import MotionDomain, as_domain
 from primsel.motion.study import pool_problems
 
@@ -79,6 +81,83 @@ def motion_cell_setup(
     else:
         edges_per_problem = value
     return adapt, int(n_trials), int(edges_per_problem)
+
+
+def is_study_setting(param: str, value, adapt: dict, n_trials: int, edges_per_problem: int) -> bool:
+    """Whether the cell ``param = value`` computes with exactly the study's settings.
+
+    Parameters
+    ----------
+    param, value
+        The cell (see :func:`motion_cell_setup`).
+    adapt : dict
+        The study's adaptation settings.
+    n_trials, edges_per_problem : int
+        The study's trials per pair and edges per training problem.
+
+    Returns
+    -------
+    bool
+        True when the cell's settings equal the study's, so its costs are the study's on
+        its problems (pairs and random numbers are keyed by problem, primitive and trial).
+    """
+    cell = motion_cell_setup(param, value, adapt, n_trials, edges_per_problem)
+    return cell == (dict(adapt), int(n_trials), int(edges_per_problem))
+
+
+def _pairs_of_first(shard: dict, n_problems: int) -> dict:
+    """The pairs of a cost shard whose problem index is below ``n_problems``."""
+    keep = np.asarray(shard["pair_problem"]) < n_problems
+    return {key: np.asarray(v)[keep] for key, v in shard.items()}
+
+
+def study_cell_data(
+    problems_arrays: dict,
+    library: dict,
+    train_shards: list[dict],
+    test_shards: list[dict],
+    train_timings: list[dict],
+    test_timings: list[dict],
+    *,
+    n_train: int,
+    n_test: int,
+) -> tuple[dict, dict, dict]:
+    """The cell at the study's own settings, from the study's cost shards.
+
+    The same arrays :func:`motion_cell_data` computes at those settings (tested), without
+    running the trials again: the shards' pairs on the first ``n_train`` / ``n_test``
+    problems, assembled.
+
+    Parameters
+    ----------
+    problems_arrays : dict of arrays
+        The study's ``problems.npz``.
+    library : dict of arrays
+        The study's library file.
+    train_shards, test_shards : list of dict
+        The study's cost shards (:func:`primsel.motion.costs.cost_shard` arrays).
+    train_timings, test_timings : list of dict
+        Their timing records.
+    n_train, n_test : int
+        Leading problems of each split used (see :func:`first_problems`).
+
+    Returns
+    -------
+    data, summary : dict
+        As :func:`motion_cell_data`.
+    timing : dict
+        The study's cost timing (:func:`primsel.motion.costs.cost_timing_summary`) under
+        ``study``: the costs were computed once, there.
+    """
+    arrays = first_problems(problems_arrays, n_train, n_test)
+    data, summary = assemble_data(
+        arrays,
+        library,
+        [_pairs_of_first(s, n_train) for s in train_shards],
+        [_pairs_of_first(s, n_test) for s in test_shards],
+    )
+    timing = {"from_study_shards": True, "study": cost_timing_summary(train_timings + test_timings)}
+    return data, summary, timing
 
 
 def first_problems(problems_arrays: dict, n_train: int, n_test: int) -> dict:
@@ -189,4 +268,11 @@ def motion_cell_data(
     return data, summary, timing
 
 
-__all__ = ["MOTION_SWEEPABLE", "first_problems", "motion_cell_data", "motion_cell_setup"]
+__all__ = [
+    "MOTION_SWEEPABLE",
+    "first_problems",
+    "is_study_setting",
+    "motion_cell_data",
+    "motion_cell_setup",
+    "study_cell_data",
+]

@@ -10,7 +10,12 @@ from __future__ import annotations
 import numpy as np
 
 from primsel.extensions.collision_count import select_for_test_problems
-from primsel.selection.evaluation import adaptation_loss, selection_row, selection_time_per_query
+from primsel.selection.evaluation import (
+    adaptation_loss,
+    recorded_selection_time,
+    selection_row,
+    selection_time_per_query,
+)
 from primsel.selection.registry import entry, label, make_selector
 
 LOSS_COLUMNS = ("train_loss", "test_loss", "test_accuracy", "test_selected_cost")
@@ -63,7 +68,8 @@ def baseline_rows(
     for name, (ev, selector) in learners.items():
         rows.append({"method": name, "label": label(name), "from_paper": entry(name).in_paper})
         rows[-1].update({c: ev[c] for c in LOSS_COLUMNS})
-        seconds[name] = selection_time_per_query(selector, X_timed, repeats)["single_median_s"]
+        timing = recorded_selection_time(ev, selector, X_timed, repeats)
+        seconds[name] = timing["single_median_s"]
         selected[name] = selector.select(X)
     nca = make_selector("nca_global", **baseline_params["nca_global"])
     nca.fit(data["primitives"], data["train_X"], data["train_cost"], split=split)

@@ -15,7 +15,11 @@ import numpy as np
 
 from primsel.extensions.collision_count import select_for_test_problems
 from primsel.extensions.intervals import paired_comparison_columns, per_problem_regret
-from primsel.selection.evaluation import selection_row, selection_time_per_query
+from primsel.selection.evaluation import (
+    recorded_selection_time,
+    selection_row,
+    selection_time_per_query,
+)
 from primsel.selection.registry import COST_PREDICTORS
 
 
@@ -149,7 +153,7 @@ def size_rows(
     for name, (ev, selector) in learners.items():
         keys = ("train_loss", "test_loss", "test_accuracy", "test_selected_cost")
         losses.append({"size": size, "method": name, **{k: ev[k] for k in keys}, "best_cost": best})
-        t = selection_time_per_query(selector, data["test_X"][:timing_queries], repeats=repeats)
+        t = recorded_selection_time(ev, selector, data["test_X"][:timing_queries], repeats)
         times.append({"size": size, "method": name, "kind": selector.kind, "n_features": d, **t})
         regrets[name] = per_problem_regret(cost, selector.select(data["test_X"]))
     if fullscan is None:

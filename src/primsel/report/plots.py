@@ -136,12 +136,13 @@ def plot_loss_bars(tables: dict[str, pd.DataFrame], png, pdf=None, metric="test_
 
 
 def plot_sweep(table: pd.DataFrame, param: str, title: str, png, pdf=None) -> None:
-    """Test loss (mean ± std over seeds) against the swept value, one line per learner.
+    """Test loss against the swept value, one line per learner, with its interval.
 
     Parameters
     ----------
     table : pandas.DataFrame
-        Columns learner, value, test_loss_mean, test_loss_std.
+        Columns learner, value, test_loss_mean, test_loss_std, and optionally
+        test_loss_lo, test_loss_hi (error bars span the interval where given, else ± std).
     param : str
         The swept parameter (x-axis label).
     title : str
@@ -154,10 +155,15 @@ def plot_sweep(table: pd.DataFrame, param: str, title: str, png, pdf=None) -> No
     fig, ax = plt.subplots(figsize=(6.5, 4.0))
     for i, learner in enumerate(dict.fromkeys(table["learner"])):
         sub = table[table["learner"] == learner].sort_values("value")
+        mean = sub["test_loss_mean"].to_numpy(dtype=float)
+        if "test_loss_lo" in sub and sub["test_loss_lo"].notna().all():
+            yerr = [mean - sub["test_loss_lo"].to_numpy(), sub["test_loss_hi"].to_numpy() - mean]
+        else:
+            yerr = sub["test_loss_std"]
         ax.errorbar(
             sub["value"],
-            sub["test_loss_mean"],
-            yerr=sub["test_loss_std"],
+            mean,
+            yerr=yerr,
             marker="o",
             capsize=3,
             label=method_label(learner, " *"),

@@ -68,7 +68,8 @@ class Sweep:
         Sweep name; its files are ``sweeps/<name>/``.
     table : pandas.DataFrame
         ``sweeps/<name>/table.csv`` (``param``, ``learner``, ``value``, ``test_loss_mean``,
-        ``test_loss_std``, ``n_seeds``).
+        ``test_loss_std``, ``n_seeds``, and the interval columns of
+        :func:`primsel.sweeps.sweep_table`).
     on : str
         What the sweep runs on (a dataset name or a description of the motion problems).
     """
@@ -462,16 +463,17 @@ def _sweeps_section(run: RunTables) -> str:
     for s in run.sweeps:
         param = str(s.table["param"].iloc[0]) if len(s.table) else s.name
         n = int(s.table["n_seeds"].max()) if len(s.table) else 0
-        values, rows = _pivot(
-            s.table,
-            "learner",
-            "value",
-            lambda _lr, _v, r, n=n: _mean_std(r["test_loss_mean"], r["test_loss_std"], n),
-        )
+        t = s.table
+        cells = (t["test_loss_mean"], t["test_loss_lo"], t["test_loss_hi"])
+        t = t.assign(cell=[interval_cell(*c) for c in zip(*cells, strict=True)])
+        values, rows = _pivot(t, "learner", "value", lambda _lr, _v, r: r["cell"])
+        over = "test problems (paired bootstrap)" if n == 1 else f"{n} seeds (Student t)"
         parts.append(
             _section(
                 f"### `{s.name}`: {param} on {s.on}",
-                f"Average test loss as {param} varies, mean ± std over {n} seed(s).",
+                f"Average test loss as {param} varies, with its {100 * run.level:g} % interval "
+                f"over {over}; `sweeps/{s.name}/table.md` has each selector's paired "
+                "difference against the reference.",
                 [f"sweeps/{s.name}/table.csv", f"sweeps/{s.name}/plot.png"],
                 markdown_table(["Learner", *[f"{param} = {v:g}" for v in values]], rows)
                 + "\nThe same selectors ranked at each value:\n\n"

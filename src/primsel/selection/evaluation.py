@@ -203,7 +203,7 @@ def selection_time_per_query(selector, X, repeats: int = 3) -> dict[str, float]:
     Returns
     -------
     dict
-        ``n_queries`` and the times in seconds ``batch_s``, ``single_median_s``,
+        ``n_queries``, ``repeats`` and the times in seconds ``batch_s``, ``single_median_s``,
         ``single_mean_s``, ``single_max_s`` (measurements, not reproducible).
 
     Raises
@@ -235,8 +235,39 @@ def selection_time_per_query(selector, X, repeats: int = 3) -> dict[str, float]:
             single[i] = min(single[i], time.perf_counter() - t0)
     return {
         "n_queries": int(n),
+        "repeats": int(repeats),
         "batch_s": float(batch),
         "single_median_s": float(np.median(single)),
         "single_mean_s": float(np.mean(single)),
         "single_max_s": float(np.max(single)),
     }
+
+
+def recorded_selection_time(record: dict, selector, X, repeats: int = 3) -> dict[str, float]:
+    """The selection time a fit job recorded, when it timed the same queries; else measured.
+
+    A fit job times its selector on the first test problems (``selection_timing`` in its
+    ``eval.json``); a table over the same queries reuses that measurement instead of taking
+    it again.
+
+    Parameters
+    ----------
+    record : dict
+        The selector's ``eval.json``.
+    selector : object
+        The fitted selector (timed when the record has no matching measurement).
+    X : (n, d) array_like
+        The queries the table times.
+    repeats : int
+        Timed repetitions the table asks for.
+
+    Returns
+    -------
+    dict
+        :func:`selection_time_per_query`'s columns.
+    """
+    timing = record.get("selection_timing")
+    n = int(np.asarray(X).shape[0])
+    if timing and timing.get("n_queries") == n and timing.get("repeats") == repeats:
+        return dict(timing)
+    return selection_time_per_query(selector, X, repeats)
