@@ -5,11 +5,12 @@
 
 * forward kinematics and the link-obstacle tests run in single precision, vectorised
   (loops index with unsigned integers, so numba omits the negative-index wraparound that
-  otherwise keeps LLVM from vectorising them);
+  otherwise keeps LLVM from vectorising them); the link angles are summed in a pass of
+  their own, so the trigonometry reads only float32 and vectorises twice as wide;
 * the segment test is division-free (the link's length is a constant of the arm);
-* per chunk of consecutive configurations and per link, only the obstacles whose disc
-  reaches the bounding box of the link's end points are tested (exact: a link lies inside
-  the box of its end points);
+* the tests run over chunks of :data:`CHUNK` configurations with a constant trip count.
+  Every reachable obstacle is tested against every link: culling obstacles by the bounding
+  box of a chunk or of the whole batch was measured slower than testing them all;
 * a configuration whose least squared gap lies within :data:`CONTACT_BAND` of contact, where
   single-precision rounding could decide differently, is checked again with the double
   precision arithmetic of the reference. Outside the band both agree, so the flags, and with
@@ -33,8 +34,8 @@ CONTACT_BAND = 3e-5
 #: Larger than any squared gap in the workspace (m^2).
 FAR_SQ = 1e6
 
-#: Configurations per culling chunk: an obstacle is tested against a link only where its
-#: disc reaches the bounding box of that link's positions over the chunk.
+#: Configurations per chunk of the link-obstacle tests (a constant trip count: full chunks
+#: compile to straight vector code; the last, partial chunk runs a variable-length loop).
 CHUNK = 16
 
 _F = np.float32
@@ -70,20 +71,46 @@ def _sincos32(x):
 
 
 @numba.njit(cache=True, fastmath=True, inline="always")
-def _forward32(Q, m, lengths, P):
-    """Joint positions, single precision, of configurations Q (4, m) into P (10, m).
+def _angles32(Q, m, T):
+    """Absolute link angles, single precision: T[k, i] = q0 + .. + qk of configuration i.
 
-    Rows 2j + 2 and 2j + 3 are the x and y of the end of link j; rows 0 and 1 (the base) are
-    zero from :func:`_workspace`.
+    A pass of its own, so that :func:`_forward32` reads only float32 and LLVM vectorises it
+    twice as wide as a loop that also reads the float64 angles.
     """
-    l0 = _F(lengths[0])
-    l1 = _F(lengths[1])
-    l2 = _F(lengths[2])
-    l3 = _F(lengths[3])
     q0 = Q[0]
     q1 = Q[1]
     q2 = Q[2]
     q3 = Q[3]
+    t0 = T[0]
+    t1 = T[1]
+    t2 = T[2]
+    t3 = T[3]
+    for j in range(m):
+        i = np.uint64(j)
+        t = _F(q0[i])
+        t0[i] = t
+        t = t + _F(q1[i])
+        t1[i] = t
+        t = t + _F(q2[i])
+        t2[i] = t
+        t = t + _F(q3[i])
+        t3[i] = t
+
+
+@numba.njit(cache=True, fastmath=True, inline="always")
+def _forward32(T, m, lengths, P):
+    """Joint positions, single precision, from absolute link angles T (4, m) into P (10, m).
+
+    Rows 2j + 2 and 2j + 3 are the x and y of the end of link j; rows 0 and 1 (the base) are
+    zero from :func:`batch_workspace`."""
+    l0 = _F(lengths[0])
+    l1 = _F(lengths[1])
+    l2 = _F(lengths[2])
+    l3 = _F(lengths[3])
+    t0 = T[0]
+    t1 = T[1]
+    t2 = T[2]
+    t3 = T[3]
     x1 = P[2]
     y1 = P[3]
     x2 = P[4]
@@ -94,26 +121,22 @@ def _forward32(Q, m, lengths, P):
     y4 = P[9]
     for j in range(m):
         i = np.uint64(j)
-        t = _F(q0[i])
-        s, c = _sincos32(t)
+        s, c = _sincos32(t0[i])
         x = l0 * c
         y = l0 * s
         x1[i] = x
         y1[i] = y
-        t = t + _F(q1[i])
-        s, c = _sincos32(t)
+        s, c = _sincos32(t1[i])
         x = x + l1 * c
         y = y + l1 * s
         x2[i] = x
         y2[i] = y
-        t = t + _F(q2[i])
-        s, c = _sincos32(t)
+        s, c = _sincos32(t2[i])
         x = x + l2 * c
         y = y + l2 * s
         x3[i] = x
         y3[i] = y
-        t = t + _F(q3[i])
-        s, c = _sincos32(t)
+        s, c = _sincos32(t3[i])
         x = x + l3 * c
         y = y + l3 * s
         x4[i] = x
@@ -149,25 +172,41 @@ def _link_gap(P, ka, i0, n, cx, cy, r2, link_sq, gap):
 
 
 @numba.njit(cache=True, fastmath=True, inline="always")
-def _chunk_box(P, ka, i0, n):
-    """Bounding box (x_lo, x_hi, y_lo, y_hi) of link ka's end points over configs i0..i0+n-1."""
-    ra = np.uint64(2 * ka)
+def _chunk_gaps(P, i0, n, lengths, cx, cy, r2, link_obs, link_cnt, gap):
+    """Least squared gaps gap[i0:i0+n] of configurations i0..i0+n-1 (approximate)."""
     base = np.uint64(i0)
-    xlo = P[ra, base]
-    xhi = xlo
-    ylo = P[ra + np.uint64(1), base]
-    yhi = ylo
     for j in range(n):
-        i = base + np.uint64(j)
-        xa = P[ra, i]
-        ya = P[ra + np.uint64(1), i]
-        xb = P[ra + np.uint64(2), i]
-        yb = P[ra + np.uint64(3), i]
-        xlo = min(xlo, min(xa, xb))
-        xhi = max(xhi, max(xa, xb))
-        ylo = min(ylo, min(ya, yb))
-        yhi = max(yhi, max(ya, yb))
-    return xlo, xhi, ylo, yhi
+        gap[base + np.uint64(j)] = _F(FAR_SQ)
+    for k in range(4):
+        link_sq = _F(lengths[k] * lengths[k])
+        for j in range(link_cnt[k]):
+            o = link_obs[k, j]
+            _link_gap(P, k, i0, n, _F(cx[o]), _F(cy[o]), _F(r2[o]), link_sq, gap)
+
+
+@numba.njit(cache=True)
+def batch_workspace(width):
+    """Workspace of :func:`batch_collide` for up to ``width`` configurations.
+
+    Parameters
+    ----------
+    width : int
+        The most configurations one call will check.
+
+    Returns
+    -------
+    P : numpy.ndarray
+        float32 (14, width), zero: positions (rows 0-9) and link angles (rows 10-13).
+    gap : numpy.ndarray
+        float32 (width,): the least squared gaps.
+    hit : numpy.ndarray
+        bool (width,): the collision flags.
+    """
+    return (
+        np.zeros((14, width), dtype=np.float32),
+        np.empty(width, dtype=np.float32),
+        np.empty(width, dtype=np.bool_),
+    )
 
 
 @numba.njit(cache=True, fastmath=True)
@@ -176,11 +215,9 @@ def batch_collide(Q, m, lengths, tables, P, gap, hit):
 
     The flags are those of :func:`primsel.motion.collision.config_collides`, configuration
     by configuration. The work is organised in chunks of :data:`CHUNK` consecutive
-    configurations: per chunk and link, an obstacle is tested only when its disc reaches the
-    bounding box of the link's end points over the chunk (a link lies inside the box of its
-    end points, so skipping is exact), with the single-precision test of :func:`_link_gap`;
-    a configuration whose least gap lies inside the band of :data:`CONTACT_BAND` is checked
-    again exactly.
+    configurations: per chunk, every link is tested against every obstacle it can reach
+    with the single-precision test of :func:`_link_gap`; a configuration whose least gap
+    lies inside the band of :data:`CONTACT_BAND` is checked again exactly.
 
     Parameters
     ----------
@@ -193,47 +230,37 @@ def batch_collide(Q, m, lengths, tables, P, gap, hit):
     tables : ObstacleTables
         The obstacle tables of one problem.
     P : numpy.ndarray
-        float32 (10, >= m) workspace for the joint positions (rows 0 and 1 zero).
+        float32 (14, >= m) workspace (:func:`batch_workspace`): rows 0-9 the joint positions
+        (rows 0 and 1, the base, zero), rows 10-13 the absolute link angles.
     gap : numpy.ndarray
         float32 (>= m,) workspace: the least squared gap of each configuration.
     hit : numpy.ndarray
         bool (>= m,) output: ``hit[i]`` is set to whether configuration i collides.
     """
-    _forward32(Q, m, lengths, P)
+    T = P[10:14]
+    _angles32(Q, m, T)
+    _forward32(T, m, lengths, P)
     cx = tables.cx
     cy = tables.cy
     r2 = tables.r2
     link_obs = tables.link_obs
     link_cnt = tables.link_cnt
-    zero = _F(0.0)
     band = _F(CONTACT_BAND)
-    for i in range(m):
-        gap[i] = _F(FAR_SQ)
-    for i0 in range(0, m, CHUNK):
-        n = min(CHUNK, m - i0)
-        for k in range(4):
-            cnt = link_cnt[k]
-            if cnt == 0:
-                continue
-            xlo, xhi, ylo, yhi = _chunk_box(P, k, i0, n)
-            link_sq = _F(lengths[k] * lengths[k])
-            for j in range(cnt):
-                o = link_obs[k, j]
-                ox = _F(cx[o])
-                oy = _F(cy[o])
-                gx = max(max(xlo - ox, ox - xhi), zero)
-                gy = max(max(ylo - oy, oy - yhi), zero)
-                # the box has the fast test's error too: cull only outside the band
-                if gx * gx + gy * gy - _F(r2[o]) > band:
-                    continue
-                _link_gap(P, k, i0, n, ox, oy, _F(r2[o]), link_sq, gap)
-    for i in range(m):
+    full = m - m % CHUNK
+    for i0 in range(0, full, CHUNK):
+        _chunk_gaps(P, i0, CHUNK, lengths, cx, cy, r2, link_obs, link_cnt, gap)
+    if full < m:
+        _chunk_gaps(P, full, m - full, lengths, cx, cy, r2, link_obs, link_cnt, gap)
+    unsure = False
+    for j in range(m):
+        i = np.uint64(j)
         g = gap[i]
-        if g < -band:
-            hit[i] = True
-        elif g > band:
-            hit[i] = False
-        else:
-            hit[i] = config_collides(
-                Q[0, i], Q[1, i], Q[2, i], Q[3, i], lengths, cx, cy, r2, link_obs, link_cnt
-            )
+        hit[i] = g < -band
+        unsure |= (g >= -band) & (g <= band)
+    if unsure:
+        for i in range(m):
+            g = gap[i]
+            if -band <= g <= band:
+                hit[i] = config_collides(
+                    Q[0, i], Q[1, i], Q[2, i], Q[3, i], lengths, cx, cy, r2, link_obs, link_cnt
+                )

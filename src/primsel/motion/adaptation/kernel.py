@@ -4,20 +4,38 @@ The procedure is described in :mod:`primsel.motion.adaptation`;
 :mod:`primsel.motion.adaptation.reference` performs the same operations in plain numpy.
 Arguments are grouped in the named tuples of :mod:`primsel.motion.adaptation.packing`;
 configurations are checked in batches by :mod:`primsel.motion.adaptation.batch`.
+
+Organisation of :func:`run_trials`: the work items are split into blocks of
+:data:`TRIAL_BLOCK` consecutive items, run in parallel; a block allocates one workspace
+(control points, per-segment arrays, batch arrays) and reuses it for all its trials. All
+trials of a pair start from the same densified path, so the start/goal check and the first
+check of every segment (round 0) are computed once per pair and block, and the steps and
+flags copied into each further trial; that trial still reports the same ``checks`` (the
+first check's configurations are counted as if it ran them, as the reference does). Every
+trial's outcome, rounds, checks, cap hit and length ratio therefore equal the numpy
+reference's, whatever the thread count: a trial's random numbers come from its
+:func:`primsel.motion.rng.trial_key`, and the shared first check is a pure function of the
+pair. Each re-checked segment is checked in full (no early exit), so ``checks`` counts every
+configuration of every re-checked segment.
 """
 
 from __future__ import annotations
 
+import math
 import time
 
 import numba
 import numpy as np
 
-from primsel.motion.adaptation.batch import batch_collide
+from primsel.motion.adaptation.batch import CHUNK, batch_collide, batch_workspace
 from primsel.motion.adaptation.packing import ObstacleTables
 from primsel.motion.certify import path_certified
 from primsel.motion.collision import config_collides, n_steps
 from primsel.motion.rng import normal_pair, trial_key
+
+#: Trials per work block of :func:`run_trials`: a block reuses one workspace and computes
+#: the first check of a pair once for its consecutive trials.
+TRIAL_BLOCK = 64
 
 
 @numba.njit(cache=True)
@@ -54,6 +72,7 @@ def _config_collides(C, i, lengths, tables):
 
 @numba.njit(cache=True)
 def _steps(C, i, resolution):
+    """Steps of segment i of C (:func:`primsel.motion.collision.n_steps`)."""
     return n_steps(
         C[i, 0],
         C[i, 1],
@@ -67,64 +86,100 @@ def _steps(C, i, resolution):
     )
 
 
+@numba.njit(cache=True, inline="always")
+def _restep(C, lo, hi, ks, resolution):
+    """Set ks[s] for segments lo..hi to their steps; return the change in their sum.
+
+    The operations of :func:`primsel.motion.collision.n_steps`, in the same order, so the
+    steps are equal.
+    """
+    dk = 0
+    base = np.uint64(lo)
+    one = np.uint64(1)
+    for j in range(hi - lo + 1):
+        s = base + np.uint64(j)
+        d = max(
+            max(abs(C[s + one, 0] - C[s, 0]), abs(C[s + one, 1] - C[s, 1])),
+            max(abs(C[s + one, 2] - C[s, 2]), abs(C[s + one, 3] - C[s, 3])),
+        )
+        k = max(1, math.ceil(d / resolution))
+        dk += k - ks[s]
+        ks[s] = k
+    return dk
+
+
 @numba.njit(cache=True)
-def _workspace(width):
-    """Batch workspace (Q, P, gap, hit) for up to ``width`` configurations."""
+def _workspace(n, width):
+    """Per-thread workspace of trials on paths of up to ``n`` control points.
+
+    ``(C, ks, col, dlo, dhi, ra, rb, Q, P, gap, hit)``: control points (n, 4), the
+    per-segment steps, flags and interval bounds (n,), and the batch arrays for up to
+    ``width`` configurations (Q (4, width) float64 and :func:`batch_workspace`).
+    """
+    P, gap, hit = batch_workspace(width)
     return (
+        np.empty((n, 4)),
+        np.empty(n, dtype=np.int64),
+        np.zeros(n, dtype=np.bool_),
+        np.empty(n, dtype=np.int64),
+        np.empty(n, dtype=np.int64),
+        np.empty(n, dtype=np.int64),
+        np.empty(n, dtype=np.int64),
         np.empty((4, width)),
-        np.zeros((10, width), dtype=np.float32),
-        np.empty(width, dtype=np.float32),
-        np.empty(width, dtype=np.bool_),
+        P,
+        gap,
+        hit,
     )
 
 
 @numba.njit(cache=True)
-def _check_segments(C, segs, nsegs, ks, col, work, lengths, tables):
-    """Re-check segments segs[:nsegs] (increasing); update col; return (checks, d_ncol).
+def _check_intervals(C, lo, hi, nint, ks, col, Q, P, gap, hit, lengths, tables):
+    """Re-check the segments of intervals lo[j]..hi[j] (increasing, disjoint); update col.
 
-    ``work`` is a workspace (Q, P, gap, hit) from :func:`_workspace` wide enough for the
-    segments' configurations.
+    Returns ``(checks, d_ncol)``: the configurations checked and the change in the number of
+    colliding segments. ``Q``, ``P``, ``gap``, ``hit`` must hold every configuration of the
+    intervals. The configurations are ``C[s] + (t / k) (C[s+1] - C[s])`` in the reference's
+    arithmetic, so the exact fallback of the batch check sees the reference's values.
     """
-    Q, P, gap, hit = work
     m = 0
-    for j in range(nsegs):
-        s = segs[j]
-        k = ks[s]
-        a0 = C[s, 0]
-        a1 = C[s, 1]
-        a2 = C[s, 2]
-        a3 = C[s, 3]
-        if k == 1:  # the segment's only configuration is its start
+    for j in range(nint):
+        for s in range(lo[j], hi[j] + 1):
+            k = ks[s]
+            a0 = C[s, 0]
+            a1 = C[s, 1]
+            a2 = C[s, 2]
+            a3 = C[s, 3]
             Q[0, m] = a0
             Q[1, m] = a1
             Q[2, m] = a2
             Q[3, m] = a3
             m += 1
-            continue
-        d0 = C[s + 1, 0] - a0
-        d1 = C[s + 1, 1] - a1
-        d2 = C[s + 1, 2] - a2
-        d3 = C[s + 1, 3] - a3
-        for t in range(k):
-            f = t / k
-            Q[0, m] = a0 + f * d0
-            Q[1, m] = a1 + f * d1
-            Q[2, m] = a2 + f * d2
-            Q[3, m] = a3 + f * d3
-            m += 1
+            if k == 1:  # the segment's only configuration is its start
+                continue
+            d0 = C[s + 1, 0] - a0
+            d1 = C[s + 1, 1] - a1
+            d2 = C[s + 1, 2] - a2
+            d3 = C[s + 1, 3] - a3
+            for t in range(1, k):
+                f = t / k
+                Q[0, m] = a0 + f * d0
+                Q[1, m] = a1 + f * d1
+                Q[2, m] = a2 + f * d2
+                Q[3, m] = a3 + f * d3
+                m += 1
     batch_collide(Q, m, lengths, tables, P, gap, hit)
     dn = 0
     i = 0
-    for j in range(nsegs):
-        s = segs[j]
-        h = hit[i]
-        i += 1
-        for _t in range(1, ks[s]):
-            h = h | hit[i]
+    for j in range(nint):
+        for s in range(lo[j], hi[j] + 1):
+            h = hit[i]
             i += 1
-        if h != col[s]:
-            dn += 1 if h else -1
-            col[s] = h
+            for _t in range(1, ks[s]):
+                h = h | hit[i]
+                i += 1
+            if h != col[s]:
+                dn += 1 if h else -1
+                col[s] = h
     return m, dn
 
 
@@ -138,28 +193,32 @@ def _shift(C, idx, w, e0, e1, e2, e3, joint_limit):
 
 
 @numba.njit(cache=True)
-def adapt_trial(C, key, lengths, tables, settings):
-    """Run one adaptation trial in place on control points C.
+def _initial_state(C, n, ks, col, work, lengths, tables, resolution):
+    """Steps ``ks`` and flags ``col`` of the segments of C[:n].
 
-    Parameters
-    ----------
-    C : numpy.ndarray
-        (n, 4) control points (the primitive path densified at e); overwritten with the
-        final control points.
-    key : numpy.uint64
-        The trial's random key (:func:`primsel.motion.rng.trial_key`).
-    lengths : numpy.ndarray
-        Link lengths (4,).
-    tables : ObstacleTables
-        The obstacle tables of the problem.
-    settings : TrialSettings
-        The adaptation parameters.
-
-    Returns
-    -------
-    tuple
-        ``(success, rounds, checks, cap_hit, max_length_ratio)``.
+    Returns ``(total, checks, ncol)``: the dense length, the configurations checked and the
+    number of colliding segments.
     """
+    nseg = n - 1
+    total = 1
+    for i in range(nseg):
+        k = _steps(C, i, resolution)
+        ks[i] = k
+        total += k
+        col[i] = False
+    _C, _ks, _col, dlo, dhi, _ra, _rb, Q, P, gap, hit = work
+    if total > Q.shape[1]:
+        Q = np.empty((4, total))
+        P, gap, hit = batch_workspace(total)
+    dlo[0] = 0
+    dhi[0] = nseg - 1
+    checks, ncol = _check_intervals(C, dlo, dhi, 1, ks, col, Q, P, gap, hit, lengths, tables)
+    return total, checks, ncol
+
+
+@numba.njit(cache=True)
+def _rounds(C, n, key, total, checks, ncol, work, lengths, tables, settings):
+    """Rounds 1.. of a trial whose segment steps and flags are in ``work`` (see adapt_trial)."""
     resolution = settings.resolution
     sigma = settings.sigma
     taper_w = settings.taper_w
@@ -168,33 +227,13 @@ def adapt_trial(C, key, lengths, tables, settings):
     length_cap = settings.length_cap
     joint_limit = settings.joint_limit
     time_limit = settings.time_limit
-    n = C.shape[0]
+    _C, ks, col, dlo, dhi, ra, rb, Q, P, gap, hit = work
     nseg = n - 1
     taper = taper_w.shape[0] - 1
-    if _config_collides(C, 0, lengths, tables) or _config_collides(C, n - 1, lengths, tables):
-        return False, 0, np.int64(2), False, 1.0
     t0 = _now() if time_limit > 0 else 0.0
-    ks = np.empty(nseg, dtype=np.int64)
-    col = np.zeros(nseg, dtype=np.bool_)
-    dlo = np.empty(nseg, dtype=np.int64)
-    dhi = np.empty(nseg, dtype=np.int64)
-    segs = np.empty(nseg, dtype=np.int64)
-    ra = np.empty(nseg, dtype=np.int64)
-    rb = np.empty(nseg, dtype=np.int64)
-    total = 1
-    for i in range(nseg):
-        k = _steps(C, i, resolution)
-        ks[i] = k
-        total += k
-        segs[i] = i
     n0 = total
     cap = length_cap * n0
-    width = 2 * total
-    work = _workspace(width)
-    checks, ncol = _check_segments(C, segs, nseg, ks, col, work, lengths, tables)
     checks = np.int64(checks)
-    if ncol == 0:
-        return True, 0, checks, False, 1.0
     max_ratio = 1.0
     counter = np.uint64(0)
     four = np.uint64(4)
@@ -244,24 +283,18 @@ def adapt_trial(C, key, lengths, tables, settings):
                 dhi[nd] = hi
                 nd += 1
         # c. re-discretise what moved; length cap
-        ns = 0
         for j in range(nd):
-            for s in range(dlo[j], dhi[j] + 1):
-                k = _steps(C, s, resolution)
-                total += k - ks[s]
-                ks[s] = k
-                segs[ns] = s
-                ns += 1
+            total += _restep(C, dlo[j], dhi[j], ks, resolution)
         ratio = total / n0
         if ratio > max_ratio:
             max_ratio = ratio
         if total > cap:
             return False, r, checks, True, max_ratio
-        if total > width:  # workspace grows with the dense path (only without a tight cap)
-            width = 2 * total
-            work = _workspace(width)
+        if total > Q.shape[1]:  # the batch grows with the dense path (only without a tight cap)
+            Q = np.empty((4, 2 * total))
+            P, gap, hit = batch_workspace(2 * total)
         # d. re-check what moved
-        chk, dn = _check_segments(C, segs, ns, ks, col, work, lengths, tables)
+        chk, dn = _check_intervals(C, dlo, dhi, nd, ks, col, Q, P, gap, hit, lengths, tables)
         checks += chk
         ncol += dn
         if ncol == 0:
@@ -269,6 +302,41 @@ def adapt_trial(C, key, lengths, tables, settings):
         if time_limit > 0 and _now() - t0 > time_limit:
             return False, r, checks, False, max_ratio
     return False, max_rounds, checks, False, max_ratio
+
+
+@numba.njit(cache=True)
+def adapt_trial(C, key, lengths, tables, settings):
+    """Run one adaptation trial in place on control points C.
+
+    Parameters
+    ----------
+    C : numpy.ndarray
+        (n, 4) control points (the primitive path densified at e); overwritten with the
+        final control points.
+    key : numpy.uint64
+        The trial's random key (:func:`primsel.motion.rng.trial_key`).
+    lengths : numpy.ndarray
+        Link lengths (4,).
+    tables : ObstacleTables
+        The obstacle tables of the problem.
+    settings : TrialSettings
+        The adaptation parameters.
+
+    Returns
+    -------
+    tuple
+        ``(success, rounds, checks, cap_hit, max_length_ratio)``.
+    """
+    n = C.shape[0]
+    if _config_collides(C, 0, lengths, tables) or _config_collides(C, n - 1, lengths, tables):
+        return False, 0, np.int64(2), False, 1.0
+    work = _workspace(n, 2 * n + CHUNK)
+    total, checks, ncol = _initial_state(
+        C, n, work[1], work[2], work, lengths, tables, settings.resolution
+    )
+    if ncol == 0:
+        return True, 0, np.int64(checks), False, 1.0
+    return _rounds(C, n, key, total, checks, ncol, work, lengths, tables, settings)
 
 
 @numba.njit(cache=True, parallel=True)
@@ -303,16 +371,8 @@ def pairs_initially_free(pairs, paths, tables, lengths, resolution, free, endpoi
         C = dense[off : off + n]
         bad = _config_collides(C, 0, lengths, tp) or _config_collides(C, n - 1, lengths, tp)
         endpoint_bad[p] = bad
-        nseg = n - 1
-        ks = np.empty(nseg, dtype=np.int64)
-        segs = np.arange(nseg)
-        col = np.zeros(nseg, dtype=np.bool_)
-        total = 0
-        for i in range(nseg):
-            ks[i] = _steps(C, i, resolution)
-            total += ks[i]
-        work = _workspace(total)
-        chk, ncol = _check_segments(C, segs, nseg, ks, col, work, lengths, tp)
+        work = _workspace(n, 2 * n + CHUNK)
+        _total, chk, ncol = _initial_state(C, n, work[1], work[2], work, lengths, tp, resolution)
         free[p] = (not bad) and ncol == 0
         checks[p] = chk
 
@@ -350,26 +410,69 @@ def run_trials(trials, pairs, paths, tables, lengths, seed_k, settings, out):
     out_cap = out.cap_hit
     out_ratio = out.max_length_ratio
     out_certified = out.certified
-    for it in numba.prange(item_pair.shape[0]):
-        p = item_pair[it]
-        prim = pairs.prim[p]
-        off = offsets[prim]
-        n = offsets[prim + 1] - off
-        C = np.empty((n, 4))
-        for i in range(n):
-            C[i, 0] = dense[off + i, 0]
-            C[i, 1] = dense[off + i, 1]
-            C[i, 2] = dense[off + i, 2]
-            C[i, 3] = dense[off + i, 3]
-        key = trial_key(seed_k, pairs.key_prob[p], pairs.key_prim[p], item_trial[it])
-        tp = _tables_of(tables, pairs.prob[p])
-        ok, rounds, chk, caphit, ratio = adapt_trial(C, key, lengths, tp, settings)
-        if ok:  # success is decided at e; whether the whole motion is free is reported
-            out_certified[it] = path_certified(
-                C, lengths, tp.cx, tp.cy, tp.r2, tp.link_obs, tp.link_cnt
-            )
-        out_success[it] = ok
-        out_rounds[it] = rounds
-        out_checks[it] = chk
-        out_cap[it] = caphit
-        out_ratio[it] = ratio
+    pair_prim = pairs.prim
+    pair_prob = pairs.prob
+    key_prob = pairs.key_prob
+    key_prim = pairs.key_prim
+    n_items = item_pair.shape[0]
+    nmax = 2
+    for j in range(offsets.shape[0] - 1):
+        nmax = max(nmax, offsets[j + 1] - offsets[j])
+    width = int(min(settings.length_cap, 8.0) * nmax) + CHUNK
+    n_blocks = (n_items + TRIAL_BLOCK - 1) // TRIAL_BLOCK
+    for blk in numba.prange(n_blocks):
+        work = _workspace(nmax, width)
+        C_all = work[0]
+        ks = work[1]
+        col = work[2]
+        init_ks = np.empty(nmax, dtype=np.int64)
+        init_col = np.empty(nmax, dtype=np.bool_)
+        cached = -1
+        bad = False
+        total0 = 0
+        checks0 = 0
+        ncol0 = 0
+        for it in range(blk * TRIAL_BLOCK, min(n_items, (blk + 1) * TRIAL_BLOCK)):
+            p = item_pair[it]
+            prim = pair_prim[p]
+            off = offsets[prim]
+            n = offsets[prim + 1] - off
+            C = C_all[:n]
+            for i in range(n):
+                C[i, 0] = dense[off + i, 0]
+                C[i, 1] = dense[off + i, 1]
+                C[i, 2] = dense[off + i, 2]
+                C[i, 3] = dense[off + i, 3]
+            tp = _tables_of(tables, pair_prob[p])
+            if p != cached:  # the start, goal and first check are the same for every trial
+                cached = p
+                bad = _config_collides(C, 0, lengths, tp) or _config_collides(C, n - 1, lengths, tp)
+                if not bad:
+                    total0, checks0, ncol0 = _initial_state(
+                        C, n, ks, col, work, lengths, tp, settings.resolution
+                    )
+                    for i in range(n - 1):
+                        init_ks[i] = ks[i]
+                        init_col[i] = col[i]
+            else:
+                for i in range(n - 1):
+                    ks[i] = init_ks[i]
+                    col[i] = init_col[i]
+            if bad:
+                ok, rounds, chk, caphit, ratio = False, 0, np.int64(2), False, 1.0
+            elif ncol0 == 0:
+                ok, rounds, chk, caphit, ratio = True, 0, np.int64(checks0), False, 1.0
+            else:
+                key = trial_key(seed_k, key_prob[p], key_prim[p], item_trial[it])
+                ok, rounds, chk, caphit, ratio = _rounds(
+                    C, n, key, total0, checks0, ncol0, work, lengths, tp, settings
+                )
+            if ok:  # success is decided at e; whether the whole motion is free is reported
+                out_certified[it] = path_certified(
+                    C, lengths, tp.cx, tp.cy, tp.r2, tp.link_obs, tp.link_cnt
+                )
+            out_success[it] = ok
+            out_rounds[it] = rounds
+            out_checks[it] = chk
+            out_cap[it] = caphit
+            out_ratio[it] = ratio
