@@ -213,8 +213,9 @@ motion:
     sigma_deg: 5.0          # perturbation std per joint (paper: 5 degrees)
     taper: 20               # neighbours each side receiving a cosine-tapered displacement
     merge_gap: 20           # colliding ranges closer than this share one displacement
-    max_rounds: 50          # deterministic round budget per trial: the largest that keeps the
-                            # default run within 30 minutes on 2 cores; the paper's 0.1 s is
+    max_rounds: 50          # deterministic round budget per trial: keeps the default run
+                            # within 30 minutes on 2 cores with room to spare (75 would come
+                            # close to the bound: docs/motion.md); the paper's 0.1 s is
                             # about 200 rounds of a straightforward implementation (the
                             # adaptation report calibrates it; docs/motion.md, "The round budget")
     length_cap: 4.0         # a trial whose dense path grows beyond this x its length fails
@@ -254,3 +255,24 @@ motion:
     plan_time_s: 1.0
     rrtconnect_cap_s: 10.0
     baselines: [lightning, fullscan]
+
+# Difficulty study (not from the paper): `snakemake --cores 2 difficulty`, apart from the
+# default run. Each level is one planar arm (n links, the rule of Arm.with_links: reach 1,
+# the paper's start and goal at n = 4) among its own obstacle distribution; add a level by
+# adding an entry. Per level: a library of `pools.library` distinct primitives planned as
+# motion.planning says, training problems x motion.edges_per_problem edges, every test
+# problem against every primitive at the study's round budget (motion.adapt), n_trials
+# trials per pair, the learners and predictors above with the Table III baselines.
+# Results: results/difficulty/{level}/seed{seed}/ (the study's first seed), the combined
+# results/difficulty/table.csv.
+difficulty:
+  levels:
+    paper:   {n_links: 4,  min_obstacles: 1,  max_obstacles: 8,  clutter: 0.0}
+    links7:  {n_links: 7,  min_obstacles: 4,  max_obstacles: 12, clutter: 0.0}
+    links10: {n_links: 10, min_obstacles: 12, max_obstacles: 20, clutter: 0.5}
+  pools: {library: 100, library_candidates: 300, train: 200, test: 200}
+  n_trials: 20              # trials per pair (the main study: 100): rates in steps of 0.05
+  planner_stats:            # measured per level on the first n_problems test problems
+    n_problems: 40
+    rrtconnect_cap_s: 5.0   # RRTConnect to its first solution, capped
+    prmstar_time_s: 1.0     # PRM*'s solve rate within the paper's 1 s
