@@ -18,6 +18,7 @@ include: "workflow/rules/sweeps.smk"
 include: "workflow/rules/scaling.smk"
 include: "workflow/rules/online.smk"
 include: "workflow/rules/summary.smk"
+include: "workflow/rules/difficulty.smk"
 
 
 rule all:

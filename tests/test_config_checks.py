@@ -190,3 +190,25 @@ def test_the_table_labels_are_the_registry_labels():
     assert list(LEARNER_LABELS) == list(registry.PAPER_LEARNERS)
     assert LEARNER_LABELS == {n: registry.SELECTORS[n].label for n in registry.PAPER_LEARNERS}
     assert LEARNER_LABELS["kissme_global"] == "KISSME global"
+
+
+@pytest.mark.parametrize(
+    ("change", "match"),
+    [
+        (lambda d, m: d["levels"]["links7"].update(min_obstacles=13), "links7: min_obstacles 13"),
+        (lambda d, m: d["levels"]["paper"].update(min_radius=0.3), "paper: min_radius 0.3"),
+        (lambda d, m: d["pools"].update(library_candidates=50), "library_candidates \\(50\\)"),
+        (lambda d, m: m.update(domain="point_disc"), "motion.domain is 'point_disc'"),
+    ],
+)
+def test_a_difficulty_level_the_study_cannot_run_is_named(change, match):
+    cfg = copy.deepcopy(FULL)
+    change(cfg["difficulty"], cfg["motion"])
+    with pytest.raises(ConfigError, match=match):
+        check_config(cfg)
+
+
+def test_the_shipped_difficulty_levels_pass_and_validate_against_the_schema():
+    check_config(copy.deepcopy(FULL))
+    assert not unknown_keys(FULL, SCHEMA)
+    assert set(FULL["difficulty"]["levels"]) >= {"paper"}

@@ -183,6 +183,8 @@ def check_config(config: dict) -> None:
     if motion:
         check_motion(motion)
         check_motion_sweeps(config.get("motion_sweeps") or {}, motion, config.get("sweeps") or {})
+    if config.get("difficulty") and motion:
+        check_difficulty(config["difficulty"], motion)
     syn = config.get("synthetic")
     if syn:
         defined = set(syn["datasets"])
@@ -193,6 +195,38 @@ def check_config(config: dict) -> None:
                         f"synthetic.tables.{table}: unknown dataset {name!r}; "
                         f"defined in synthetic.datasets: {', '.join(sorted(defined))}"
                     )
+
+
+def check_difficulty(difficulty: dict, motion: dict) -> None:
+    """Raise :class:`ConfigError` for a difficulty level the study cannot run.
+
+    Parameters
+    ----------
+    difficulty : dict
+        The ``difficulty`` section, valid against the schema.
+    motion : dict
+        The ``motion`` section (the levels take its domain, radii, adaptation and planning).
+    """
+    if motion.get("domain", "planar_arm") != "planar_arm":
+        raise ConfigError(
+            f"difficulty: the levels are planar arms; motion.domain is {motion['domain']!r}"
+        )
+    pools = difficulty["pools"]
+    if pools["library_candidates"] < pools["library"]:
+        raise ConfigError(
+            f"difficulty.pools.library_candidates ({pools['library_candidates']}) must be at "
+            f"least difficulty.pools.library ({pools['library']})"
+        )
+    for name, level in difficulty["levels"].items():
+        if level["min_obstacles"] > level["max_obstacles"]:
+            raise ConfigError(
+                f"difficulty.levels.{name}: min_obstacles {level['min_obstacles']} exceeds "
+                f"max_obstacles {level['max_obstacles']}"
+            )
+        lo = level.get("min_radius", motion["problems"]["min_radius"])
+        hi = level.get("max_radius", motion["problems"]["max_radius"])
+        if lo > hi:
+            raise ConfigError(f"difficulty.levels.{name}: min_radius {lo} exceeds max_radius {hi}")
 
 
 def describe_schema_errors(config: dict, schema: dict) -> str:

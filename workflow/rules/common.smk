@@ -323,3 +323,58 @@ def scaling_targets():
         f"{SCALE_DIR}/{name}"
         for name in ("table.csv", "scaling_summary.md", "scaling.png")
     ]
+
+
+# The difficulty study (difficulty.smk): one folder per level, the first motion seed.
+from primsel.motion.domain import domain_config  # noqa: E402
+
+DIFF = config.get("difficulty") or {"levels": {}}
+DIFF_LEVELS = list(DIFF["levels"])
+DIFF_SEED = MOTION_SEEDS[0]
+DIFF_DIR = "results/difficulty/{level}/seed{seed}"
+DIFF_LOG = "results/logs/difficulty/{level}/seed{seed}"
+DIFF_BENCH = "results/benchmarks/difficulty/{level}/seed{seed}"
+LEVEL_PROBLEM_KEYS = (
+    "min_obstacles",
+    "max_obstacles",
+    "min_radius",
+    "max_radius",
+    "clutter",
+)
+
+
+def level_motion(level):
+    """The ``motion`` section of a level: the study's, with the level's arm and obstacles."""
+    lv = DIFF["levels"][level]
+    problems = {
+        **MOTION["problems"],
+        **{k: lv[k] for k in LEVEL_PROBLEM_KEYS if k in lv},
+    }
+    return {**MOTION, "arm": {"n_links": lv["n_links"]}, "problems": problems}
+
+
+def level_domain(wildcards):
+    return domain_config(level_motion(wildcards.level))
+
+
+def level_robot(wildcards):
+    return domain_config(level_motion(wildcards.level), problems=False)
+
+
+def level_cost_files(split, suffix):
+    return [
+        f"{DIFF_DIR}/costs/{split}_shard{s}{suffix}"
+        for s in range(MOTION["adapt"]["shards"])
+    ]
+
+
+def level_fitted_files(name):
+    return expand(f"{DIFF_DIR}/{{learner}}/{name}", learner=FITTED, allow_missing=True)
+
+
+def difficulty_targets():
+    return [
+        "results/difficulty/table.csv",
+        "results/difficulty/planners.csv",
+        "results/difficulty/difficulty.png",
+    ]

@@ -150,6 +150,45 @@ properties:
           type: array
           minItems: 1
           items: {$ref: "#/$defs/selector_name"}
+  difficulty:
+    type: object
+    additionalProperties: false
+    required: [levels, pools, n_trials, planner_stats]
+    description: "the difficulty study (not from the paper): snakemake difficulty"
+    properties:
+      levels:
+        type: object
+        minProperties: 1
+        propertyNames: {pattern: "^[a-z][a-z0-9_]*$"}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [n_links, min_obstacles, max_obstacles]
+          properties:
+            n_links: {type: integer, minimum: 2}
+            min_obstacles: {type: integer, minimum: 0}
+            max_obstacles: {type: integer, minimum: 0}
+            min_radius: {type: number, exclusiveMinimum: 0}
+            max_radius: {type: number, exclusiveMinimum: 0}
+            clutter: {type: number, minimum: 0, maximum: 1}
+      pools:
+        type: object
+        additionalProperties: false
+        required: [library, library_candidates, train, test]
+        properties:
+          library: {type: integer, minimum: 2}
+          library_candidates: {type: integer, minimum: 2}
+          train: {$ref: "#/$defs/positive_int"}
+          test: {$ref: "#/$defs/positive_int"}
+      n_trials: {$ref: "#/$defs/positive_int"}
+      planner_stats:
+        type: object
+        additionalProperties: false
+        required: [n_problems, rrtconnect_cap_s, prmstar_time_s]
+        properties:
+          n_problems: {$ref: "#/$defs/positive_int"}
+          rrtconnect_cap_s: {type: number, exclusiveMinimum: 0}
+          prmstar_time_s: {type: number, exclusiveMinimum: 0}
   motion:
     type: object
     additionalProperties: false
