@@ -11,6 +11,10 @@ problems, and reports, on the same pairs in one run:
   rounds and checks are identical;
 * the kernel against the numpy reference (identical rates);
 * the distribution of failure rates over colliding pairs and the calibration diagnostics.
+
+``--links N`` (N != 4) runs the same on the n-link arm (``Arm.with_links(N)``, problems with
+``--clutter``): instead of the comparison with the previous 4-link kernel it reports the
+n-link kernel's trials/s and ns per check on one thread (``kernel_n``).
 """
 
 from __future__ import annotations
@@ -23,23 +27,29 @@ import kernel_before
 import numba
 import numpy as np
 
-from primsel.motion.adaptation import AdaptParams, adaptation_diagnostics, failure_rates, kernel
+from primsel.motion.adaptation import (
+    AdaptParams,
+    adaptation_diagnostics,
+    failure_rates,
+    kernel,
+    kernel_n,
+)
 from primsel.motion.adaptation.driver import pack_pairs
 from primsel.motion.adaptation.packing import TrialOutcomes, Trials, TrialSettings
 from primsel.motion.adaptation.reference import failure_rates_reference
-from primsel.motion.arm import DEFAULT_ARM
+from primsel.motion.arm import DEFAULT_ARM, Arm
 from primsel.motion.planning import plan
 from primsel.motion.problems import ProblemSampler
 from primsel.motion.rng import seed_key
 
 
-def library(n_primitives: int, seed: int = 0):
-    sampler = ProblemSampler()
+def library(n_primitives: int, seed: int = 0, arm: Arm = DEFAULT_ARM, clutter: float = 0.0):
+    sampler = ProblemSampler(arm=arm, clutter=clutter)
     paths, pid = [], 0
     while len(paths) < n_primitives:
         r = plan(
             sampler.sample(seed, "bench-library", pid),
-            DEFAULT_ARM,
+            arm,
             seed=pid,
             termination="vertices",
             n_vertices=1500,
@@ -104,6 +114,45 @@ def compare_kernels(paths, problems, prob, prim, n_trials, params, repeats):
     )
 
 
+def time_kernel_n(paths, problems, prob, prim, n_trials, params, repeats, arm):
+    """Run the colliding pairs' trials with the n-link kernel on one thread; print its speed."""
+    lengths = arm.lengths
+    tables, packed, pairs = pack_pairs(paths, problems, prob, prim, lengths, params.resolution)
+    n = prob.size
+    free, bad, checks = np.zeros(n, bool), np.zeros(n, bool), np.zeros(n, np.int64)
+    kernel_n.pairs_initially_free_n(
+        pairs, packed, tables, lengths, params.resolution, free, bad, checks
+    )
+    cp = np.flatnonzero(~free & ~bad)
+    trials = Trials(np.repeat(cp, n_trials), np.tile(np.arange(n_trials), cp.size))
+    settings = TrialSettings.build(params, arm.joint_limit)
+    key = seed_key(0, "bench")
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    warm = Trials(trials.pair[:4], trials.trial[:4])
+    kernel_n.run_trials_n(
+        warm, pairs, packed, tables, lengths, key, settings, TrialOutcomes.empty(4)
+    )
+    best = np.inf
+    for _ in range(repeats):
+        out = TrialOutcomes.empty(trials.pair.size)
+        t = time.thread_time()
+        kernel_n.run_trials_n(trials, pairs, packed, tables, lengths, key, settings, out)
+        best = min(best, time.thread_time() - t)
+    numba.set_num_threads(threads)
+    n_checks = int(out.checks.sum())
+    print(
+        f"\n== {arm.n_links}-link kernel, {n} pairs ({cp.size} colliding) x {n_trials} trials, "
+        f"max_rounds={params.max_rounds}, 1 thread, best of {repeats} =="
+    )
+    print(
+        f"kernel_n {trials.pair.size / best:9.0f} trials/s  "
+        f"{1e9 * best / n_checks:6.1f} ns per configuration check, "
+        f"{n_checks / max(trials.pair.size, 1):.0f} checks/trial, "
+        f"success {out.success.mean():.1%}"
+    )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--primitives", type=int, default=20)
@@ -114,20 +163,38 @@ def main() -> None:
     ap.add_argument("--max-rounds", type=int, default=AdaptParams().max_rounds)
     ap.add_argument("--kernel-pairs", type=int, default=300)
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--links", type=int, default=4, help="the arm's links (Arm.with_links)")
+    ap.add_argument("--clutter", type=float, default=0.0, help="problems' clutter")
     args = ap.parse_args()
     params = AdaptParams(max_rounds=args.max_rounds)
+    arm = DEFAULT_ARM if args.links == 4 else Arm.with_links(args.links)
 
     t = time.perf_counter()
-    paths = library(args.primitives)
-    problems = ProblemSampler().sample_many(0, "bench-problems", range(args.problems))
+    paths = library(args.primitives, arm=arm, clutter=args.clutter)
+    sampler = ProblemSampler(arm=arm, clutter=args.clutter)
+    problems = sampler.sample_many(0, "bench-problems", range(args.problems))
     print(f"library of {len(paths)} primitives planned in {time.perf_counter() - t:.1f} s")
     g = np.random.default_rng(0)
     prob = g.integers(0, len(problems), args.pairs)
     prim = g.integers(0, len(paths), args.pairs)
 
-    failure_rates(paths, problems, prob[:4], prim[:4], n_trials=2, params=params)  # compile
+    failure_rates(
+        paths, problems, prob[:4], prim[:4], n_trials=2, params=params, arm=arm
+    )  # compile
     kp = slice(0, args.kernel_pairs)
     for rounds in sorted({25, params.max_rounds}):
+        if arm.n_links != 4:
+            time_kernel_n(
+                paths,
+                problems,
+                prob[kp],
+                prim[kp],
+                args.trials,
+                AdaptParams(max_rounds=rounds),
+                args.repeats,
+                arm,
+            )
+            continue
         compare_kernels(
             paths,
             problems,
@@ -139,10 +206,10 @@ def main() -> None:
         )
     ref = slice(0, args.ref_pairs)
     r_k, s_k = failure_rates(
-        paths, problems, prob[ref], prim[ref], n_trials=args.trials, params=params
+        paths, problems, prob[ref], prim[ref], n_trials=args.trials, params=params, arm=arm
     )
     r_r, s_r = failure_rates_reference(
-        paths, problems, prob[ref], prim[ref], n_trials=args.trials, params=params
+        paths, problems, prob[ref], prim[ref], n_trials=args.trials, params=params, arm=arm
     )
     col = s_k["colliding"]
     print(
@@ -162,7 +229,7 @@ def main() -> None:
         f"{np.array_equal(r_k, r_r)}"
     )
 
-    r, s = failure_rates(paths, problems, prob, prim, n_trials=args.trials, params=params)
+    r, s = failure_rates(paths, problems, prob, prim, n_trials=args.trials, params=params, arm=arm)
     c = s["colliding"]
     rc = r[c]
     print(f"\n== {args.pairs} pairs x {args.trials} trials ==")
@@ -190,6 +257,7 @@ def main() -> None:
         n_trials=args.trials,
         params=params,
         budgets=(10, 25, 50, 100, 200),
+        arm=arm,
     )
     d["histogram"].pop("rates")
     print("\n== diagnostics (500 pairs) ==")

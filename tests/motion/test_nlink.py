@@ -478,23 +478,9 @@ def test_schema_accepts_the_new_keys_only_in_their_forms():
     assert errors(clutter=1.5)
 
 
-def test_adaptation_refuses_other_link_counts(tiny_library):
-    paths, problems = tiny_library
-    domain = PlanarArmDomain(Arm.with_links(7))
-    path7 = np.stack([domain.start_q, domain.goal_q])
-    with pytest.raises(ValueError, match="supports 4 links; motion.arm gives 7"):
-        domain.failure_rates(
-            [path7], problems[:1], np.array([0]), np.array([0]),
-            n_trials=2, seed=0, stream="x", params=domain.adapt_params(),
-        )  # fmt: skip
-    with pytest.raises(ValueError, match="supports 4 links; motion.arm gives 7"):
-        domain.adapt_once(
-            path7, problems[0], seed=0, stream="x", problem_id=0, primitive_id=0, trial=0,
-            params=domain.adapt_params(),
-        )  # fmt: skip
-    with pytest.raises(ValueError, match="selector fullscan: the adaptation kernel supports 4"):
-        arm_of(domain, "selector fullscan")
+def test_the_arm_of_a_four_link_domain_is_the_papers_arm():
     assert arm_of(PlanarArmDomain(Arm.with_links(4)), "x") == Arm()
+    assert arm_of(PlanarArmDomain(Arm.with_links(7)), "x").n_links == 7
 
 
 # ---------------------------------------------------------------- planning

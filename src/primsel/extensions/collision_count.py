@@ -6,7 +6,8 @@ the motion geometry (stored paths, obstacles), not problem features, so they are
 :meth:`CollisionCountSelector.select_problems` with the library's paths and the new
 problems.  Results built from them are marked as not from the paper.
 
-They count collisions of the paper's compiled arm: they take an
+They count collisions of the compiled arm, of any number of links (the paper's 4 links with
+the scalar 4-link check, n links with its n-link form, the same arithmetic): they take an
 :class:`~primsel.motion.arm.Arm` or the planar-arm domain and refuse every other motion
 domain (:func:`primsel.motion.planar_arm.arm_of`).
 """
@@ -22,7 +23,14 @@ import numba
 import numpy as np
 
 from primsel.motion.arm import Arm
-from primsel.motion.collision import check_path_array, config_collides, densify, obstacle_tables
+from primsel.motion.collision import (
+    check_path_array,
+    config_collides,
+    config_collides_q,
+    densify,
+    obstacle_tables,
+)
+from primsel.motion.geometry import N_LINKS
 from primsel.motion.planar_arm import PlanarArmDomain, arm_of
 from primsel.motion.problems import Problem, unpack_paths, unpack_problems
 from primsel.seeding import rng
@@ -33,9 +41,10 @@ log = logging.getLogger(__name__)
 
 @numba.njit(cache=True)
 def count_invalid_states(Q, offsets, candidates, lengths, cx, cy, r2, link_obs, link_cnt, out):
-    """out[c] = number of colliding configurations of densified path candidates[c].
+    """out[c] = number of colliding configurations of densified path candidates[c] (4 links).
 
-    Compiled with numba; writes ``out`` in place.
+    Compiled with numba; writes ``out`` in place. The paper's 4-link arm;
+    :func:`count_invalid_states_q` is the n-link form (the same counts at n = 4).
 
     Parameters
     ----------
@@ -59,6 +68,37 @@ def count_invalid_states(Q, offsets, candidates, lengths, cx, cy, r2, link_obs, 
             if config_collides(
                 Q[i, 0], Q[i, 1], Q[i, 2], Q[i, 3], lengths, cx, cy, r2, link_obs, link_cnt
             ):
+                n += 1
+        out[c] = n
+
+
+@numba.njit(cache=True)
+def count_invalid_states_q(Q, offsets, candidates, lengths, cx, cy, r2, link_obs, link_cnt, out):
+    """out[c] = number of colliding configurations of densified path candidates[c] (n links).
+
+    The n-link form of :func:`count_invalid_states`, with
+    :func:`primsel.motion.collision.config_collides_q`; writes ``out`` in place.
+
+    Parameters
+    ----------
+    Q : (N, n) float64 ndarray
+        The densified configurations (rad) of all library paths, concatenated.
+    offsets : (m + 1,) int64 ndarray
+        Path j is ``Q[offsets[j]:offsets[j + 1]]``.
+    candidates : (c,) int64 ndarray
+        Library indices to count.
+    lengths : (n,) float64 ndarray
+        Link lengths of the arm.
+    cx, cy, r2, link_obs, link_cnt : ndarray
+        Obstacle tables of the problem, from :func:`primsel.motion.collision.obstacle_tables`.
+    out : (c,) int ndarray
+        Receives the counts.
+    """
+    for c in range(candidates.shape[0]):
+        j = candidates[c]
+        n = 0
+        for i in range(offsets[j], offsets[j + 1]):
+            if config_collides_q(Q[i], lengths, cx, cy, r2, link_obs, link_cnt):
                 n += 1
         out[c] = n
 
@@ -154,14 +194,16 @@ class CollisionCountSelector:
 
     # ---- selection
     @staticmethod
-    def _pack(paths: Sequence[np.ndarray], resolution: float):
+    def _pack(paths: Sequence[np.ndarray], resolution: float, n_links: int):
         if isinstance(paths, np.ndarray) or len(paths) == 0:
-            raise ValueError("paths must be a non-empty sequence of (m, 4) waypoint arrays")
+            raise ValueError(
+                f"paths must be a non-empty sequence of (m, {n_links}) waypoint arrays"
+            )
         dense = []
         for j, p in enumerate(paths):
             if p is None:
                 raise ValueError(f"path {j} is None (an unsolved library problem): drop it first")
-            dense.append(densify(check_path_array(p, name=f"path {j}"), resolution))
+            dense.append(densify(check_path_array(p, f"path {j}", n_links), resolution))
         offsets = np.zeros(len(dense) + 1, dtype=np.int64)
         offsets[1:] = np.cumsum([q.shape[0] for q in dense])
         return np.ascontiguousarray(np.concatenate(dense)), offsets
@@ -180,13 +222,13 @@ class CollisionCountSelector:
 
         Parameters
         ----------
-        paths : sequence of (m_j, 4) arrays
-            The library's waypoint paths (index = library index).
+        paths : sequence of (m_j, n) arrays
+            The library's waypoint paths (index = library index), n the arm's links.
         problems : sequence of Problem
             The new problems.
         arm : Arm or PlanarArmDomain
-            The arm (link lengths; start and goal are those of the paths), or the
-            planar-arm domain of it; another motion domain raises ``ValueError``.
+            The arm of n >= 2 links (link lengths; start and goal are those of the paths),
+            or the planar-arm domain of it; another motion domain raises ``ValueError``.
         query_ids : sequence of int, optional
             Stable ids keying Lightning's candidate draw, one per problem (default 0..n-1).
 
@@ -209,25 +251,24 @@ class CollisionCountSelector:
             ids = list(query_ids)
             if len(ids) != n:
                 raise ValueError(f"{len(ids)} query ids for {n} problems")
-        Q, offsets = self._pack(paths, self.resolution)
+        Q, offsets = self._pack(paths, self.resolution, arm.n_links)
         m = offsets.shape[0] - 1
         lengths = np.ascontiguousarray(arm.lengths, dtype=np.float64)
+        count = count_invalid_states if arm.n_links == N_LINKS else count_invalid_states_q
         # The draw stands in for Lightning's start/goal nearest-neighbour lookup, which ties
         # here; its seeding (~50 us a query) is an artefact of this reading: not timed.
         cand_lists = [self.candidates(m, q) for q in ids]
 
         # warm the compiled kernel (load from numba's cache) so no query pays for it
         warm = obstacle_tables(lengths, np.zeros((0, 2)), np.zeros(0))
-        count_invalid_states(
-            Q, offsets, np.zeros(1, dtype=np.int64), lengths, *warm, np.zeros(1, int)
-        )
+        count(Q, offsets, np.zeros(1, dtype=np.int64), lengths, *warm, np.zeros(1, int))
 
         def query(i: int) -> tuple[int, int]:
             problem = problems[i]
             tables = obstacle_tables(lengths, problem.centres, problem.radii)
             cand = cand_lists[i]
             counts = np.empty(cand.shape[0], dtype=np.int64)
-            count_invalid_states(Q, offsets, cand, lengths, *tables, counts)
+            count(Q, offsets, cand, lengths, *tables, counts)
             best = int(np.argmin(counts))  # first minimum; candidates are increasing
             return int(cand[best]), int(counts[best])
 
@@ -244,8 +285,9 @@ class CollisionCountSelector:
 
         Parameters
         ----------
-        paths : sequence of (m_j, 4) arrays
-            The library's waypoint paths (rad; index = library index; none may be None).
+        paths : sequence of (m_j, n) arrays
+            The library's waypoint paths (rad; index = library index; none may be None),
+            n the arm's links.
         problems : sequence of Problem
             The new problems.
         arm : Arm or PlanarArmDomain
@@ -355,5 +397,6 @@ __all__ = [
     "FullScanSelector",
     "LightningSelector",
     "count_invalid_states",
+    "count_invalid_states_q",
     "select_for_test_problems",
 ]

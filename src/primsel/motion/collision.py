@@ -52,7 +52,9 @@ def _segment_hits(ax, ay, bx, by, cx, cy, r2):
     return ex * ex + ey * ey < r2
 
 
-@numba.njit(cache=True)
+# fastmath=False stated: a callee compiled for a fast-math caller (the batch check) would
+# otherwise take the caller's flags, and the exact check must stay exact everywhere
+@numba.njit(cache=True, fastmath=False)
 def config_collides(q0, q1, q2, q3, lengths, cx, cy, r2, link_obs, link_cnt):
     """True when configuration (q0..q3) of a 4-link arm puts a link inside an obstacle (exact).
 
@@ -102,7 +104,7 @@ def config_collides(q0, q1, q2, q3, lengths, cx, cy, r2, link_obs, link_cnt):
     return False
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, fastmath=False)
 def config_collides_q(q, lengths, cx, cy, r2, link_obs, link_cnt):
     """True when configuration ``q`` of an n-link arm puts a link inside an obstacle (exact).
 

@@ -9,7 +9,7 @@ Conventions
 * Configurations of an n-link arm are relative joint angles ``q = (q0, ..., q_{n-1})`` in
   radians, joint limits ``[-pi, pi]``; the absolute angle of link k is ``q0 + ... + qk``.
   The number of links is that of the link lengths; :data:`N_LINKS` = 4 is the paper's arm
-  (the default, and the only count the adaptation kernel supports).
+  (the default; the adaptation has a kernel specialised to it).
 * The base is at the origin; link k runs from joint k to joint k+1.
 * A link collides with a circular obstacle when the distance from its segment to the
   centre is strictly below the radius (exact segment-circle geometry, no sampling).
@@ -26,7 +26,7 @@ import math
 import numba
 import numpy as np
 
-#: Links of the paper's arm (the default arm; the adaptation kernel supports only this count).
+#: Links of the paper's arm (the default arm; the adaptation has a kernel specialised to it).
 N_LINKS = 4
 JOINT_LIMIT = math.pi
 

@@ -6,11 +6,11 @@ features and packing :mod:`primsel.motion.problems`', adaptation
 ``goal``, or ``n_links`` for :meth:`Arm.with_links`) and ``motion.problems`` (obstacle
 distribution, optional ``clutter``, and feature grid).
 
-The paper's arm has 4 links; the domain plans, verifies, samples and computes features for
-an arm of any n >= 2 links, but the adaptation kernel supports 4 links only, so
-``failure_rates``, ``adapt_once`` and :func:`arm_of` (the arm-only extensions: the
-collision-count selectors, the adaptation diagnostics) refuse another count with a message
-naming ``motion.arm``; :func:`arm_of` also refuses every other domain.
+The paper's arm has 4 links; the domain plans, verifies, samples, computes features and
+adapts (``failure_rates``, ``adapt_once``: the 4-link kernel or the n-link one,
+:mod:`primsel.motion.adaptation.driver`) for an arm of any n >= 2 links, and :func:`arm_of`
+hands the arm of any n to the arm-only extensions (the collision-count selectors, the
+adaptation diagnostics); it refuses every other domain.
 """
 
 from __future__ import annotations
@@ -33,9 +33,6 @@ from primsel.motion.problems import (
 
 #: Keys of ``motion.adapt`` that make :class:`~primsel.motion.adaptation.AdaptParams`.
 ADAPT_KEYS = ("resolution", "sigma_deg", "taper", "merge_gap", "max_rounds", "length_cap")
-
-#: The number of links the adaptation kernel (:mod:`primsel.motion.adaptation`) supports.
-KERNEL_LINKS = 4
 
 _EXPLICIT_ARM_KEYS = ("link_lengths", "start", "goal")
 
@@ -90,28 +87,6 @@ def make_arm(arm_cfg: Mapping) -> Arm:
         )
     except (TypeError, ValueError) as err:
         raise ValueError(f"motion.arm: {err}") from err
-
-
-def check_kernel_links(arm: Arm, what: str) -> None:
-    """Refuse an arm the 4-link adaptation kernel cannot run.
-
-    Parameters
-    ----------
-    arm : Arm
-        The arm.
-    what : str
-        What needs the kernel, for the message (e.g. ``"adaptation"``).
-
-    Raises
-    ------
-    ValueError
-        If the arm does not have :data:`KERNEL_LINKS` links, naming ``motion.arm``.
-    """
-    if arm.n_links != KERNEL_LINKS:
-        raise ValueError(
-            f"{what}: the adaptation kernel supports {KERNEL_LINKS} links; motion.arm gives "
-            f"{arm.n_links}"
-        )
 
 
 def make_sampler(arm: Arm, problems_cfg: Mapping) -> ProblemSampler:
@@ -400,9 +375,8 @@ class PlanarArmDomain(DiscProblemDomain):
         Raises
         ------
         ValueError
-            For an arm of other than 4 links (:func:`check_kernel_links`).
+            For invalid pairs or paths, e.g. a path without the arm's number of joints.
         """
-        check_kernel_links(self.arm, "adaptation costs")
         return failure_rates(
             paths,
             problems,
@@ -421,7 +395,7 @@ class PlanarArmDomain(DiscProblemDomain):
         Parameters
         ----------
         path : numpy.ndarray
-            Waypoint path (m, 4).
+            Waypoint path (m, n), n the arm's links.
         problem : Problem
             The problem.
         seed : int
@@ -441,9 +415,8 @@ class PlanarArmDomain(DiscProblemDomain):
         Raises
         ------
         ValueError
-            For an arm of other than 4 links (:func:`check_kernel_links`).
+            For a path without the arm's number of joints.
         """
-        check_kernel_links(self.arm, "adaptation")
         return adapt_once(
             path,
             problem,
@@ -508,15 +481,12 @@ def arm_of(robot, needed_by: str) -> Arm:
     Raises
     ------
     ValueError
-        If ``robot`` is another motion domain, or an arm of other than 4 links (the
-        extensions run on the 4-link compiled checks, :func:`check_kernel_links`).
+        If ``robot`` is another motion domain.
     TypeError
         If ``robot`` is neither an arm nor a domain.
     """
     if isinstance(robot, Arm | PlanarArmDomain):
-        arm = robot if isinstance(robot, Arm) else robot.arm
-        check_kernel_links(arm, needed_by)
-        return arm
+        return robot if isinstance(robot, Arm) else robot.arm
     name = getattr(robot, "name", None)
     if isinstance(name, str):
         raise ValueError(

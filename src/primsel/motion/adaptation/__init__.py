@@ -20,9 +20,12 @@ rounds (measured on a prototype). We read "perturb the configurations in collisi
 4. Each round r = 1..max_rounds:
    a. every maximal run of colliding segments a..b-1 is the control-point range [a, b];
       ranges are taken in order and merged while ``next_a - current_b < merge_gap``;
-   b. for each range, in order, draw one displacement ``delta ~ N(0, sigma^2 I_4)`` (4
-      counter-based normals), add ``w * delta`` to ``C[a-taper .. b+taper]`` (clipped to
-      ``1 .. n-2``) with ``w = 1`` on [a, b] and the cosine taper
+   b. for each range, in order, draw one displacement ``delta ~ N(0, sigma^2 I_n)`` for the
+      arm's n joints (n counter-based normals: the pairs at ``counter``, ``counter + 2``, ..
+      of ceil(n/2) Box-Muller pairs, the last pair's second normal unused for odd n, the
+      counter then advanced by 2 ceil(n/2); for the paper's 4 links the pairs at ``counter``
+      and ``counter + 2``, advanced by 4), add ``w * delta`` to ``C[a-taper .. b+taper]``
+      (clipped to ``1 .. n-2``) with ``w = 1`` on [a, b] and the cosine taper
       ``w = (1 + cos(pi d / (taper+1))) / 2`` at distance d = 1..taper outside it, then clamp
       to the joint limits. Displacements accumulate on C (a random walk), and the dense path
       is rebuilt from C, so nothing ratchets;
@@ -43,8 +46,9 @@ Modules
 -------
 params       :class:`AdaptParams` (validated, frozen) and the defaults
 packing      the kernel's grouped inputs and outputs (named tuples of arrays)
-batch        the compiled batch collision check (single precision, culled, exact flags)
-kernel       the numba kernels: segment checks, one trial, the parallel loops
+batch        the compiled batch collision check (single precision, exact flags; 4 and n links)
+kernel       the numba kernels of the paper's 4-link arm: segment checks, one trial, the loops
+kernel_n     the same kernels for an arm of any number of links (the joints as arrays)
 driver       :func:`failure_rates` and :func:`adapt_once`, the Python entry points
 reference    the same procedure in plain numpy; tests check the two agree exactly
 calibration  :func:`adaptation_diagnostics`: length cap, round budget, rate histogram

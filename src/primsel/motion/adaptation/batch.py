@@ -15,6 +15,10 @@
   single-precision rounding could decide differently, is checked again with the double
   precision arithmetic of the reference. Outside the band both agree, so the flags, and with
   them every trial's outcome, rounds and checks, equal the numpy reference's.
+
+:func:`batch_collide` is the paper's 4-link arm's; :func:`batch_collide_n` is the same check
+for any number of links (with :func:`primsel.motion.collision.config_collides_q` as the
+exact check), the n-link kernel's (:mod:`primsel.motion.adaptation.kernel_n`).
 """
 
 from __future__ import annotations
@@ -22,7 +26,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from primsel.motion.collision import config_collides
+from primsel.motion.collision import config_collides, config_collides_q
 
 #: Half-width (m^2) of the band around the contact threshold |centre - link|^2 = r^2 inside
 #: which the fast single-precision test is not trusted; such a configuration is decided
@@ -263,4 +267,182 @@ def batch_collide(Q, m, lengths, tables, P, gap, hit):
             if -band <= g <= band:
                 hit[i] = config_collides(
                     Q[0, i], Q[1, i], Q[2, i], Q[3, i], lengths, cx, cy, r2, link_obs, link_cnt
+                )
+
+
+# ------------------------------------------------------------------ any number of links
+#
+# The same check for an arm of n links (the n-link kernel of
+# :mod:`primsel.motion.adaptation.kernel_n`); the 4-link functions above stay the paper's
+# arm's fast path. Differences: the absolute link angles are summed in double precision (in
+# the reference's order) and reduced to [-pi, pi] before the conversion to single precision,
+# so the angles' error (below 2e-7 rad) does not grow with the number of links, and the
+# trigonometry's argument stays within the range of :func:`_sincos32`. A joint position is
+# then off by about 1.5e-6 x the reach (the trigonometry's error) plus the rounding of n
+# single-precision products and sums (about 6e-8 m per link within a reach of 1): below
+# 3e-6 m for 20 links, which moves a squared gap near contact by far less than the band;
+# configurations inside the band are decided again exactly by
+# :func:`primsel.motion.collision.config_collides_q`.
+
+_TWO_PI64 = 6.283185307179586
+_INV_TWO_PI64 = 1.0 / 6.283185307179586
+
+
+@numba.njit(cache=True, fastmath=True, inline="always")
+def _angles32_n(Q, m, acc, P, row0):
+    """Absolute link angles of configurations 0..m-1 into P[row0 + k], single precision.
+
+    ``acc`` (float64, >= m) holds the running sums q0 + .. + qk (double precision, the
+    reference's order); each is reduced to [-pi, pi] and then rounded to single precision.
+    """
+    q = Q[0]
+    t = P[row0]
+    for j in range(m):
+        i = np.uint64(j)
+        a = q[i]
+        acc[i] = a
+        t[i] = _F(a - _TWO_PI64 * np.floor(a * _INV_TWO_PI64 + 0.5))
+    for k in range(1, Q.shape[0]):
+        q = Q[k]
+        t = P[row0 + k]
+        for j in range(m):
+            i = np.uint64(j)
+            a = acc[i] + q[i]
+            acc[i] = a
+            t[i] = _F(a - _TWO_PI64 * np.floor(a * _INV_TWO_PI64 + 0.5))
+
+
+@numba.njit(cache=True, fastmath=True, inline="always")
+def _forward32_n(P, m, lengths, row0):
+    """Joint positions, single precision: rows 2k + 2, 2k + 3 the end of link k.
+
+    The angles are in rows ``row0 + k``; rows 0 and 1 (the base) are zero from
+    :func:`batch_workspace_n`."""
+    for k in range(lengths.shape[0]):
+        lk = _F(lengths[k])
+        t = P[row0 + k]
+        xa = P[2 * k]
+        ya = P[2 * k + 1]
+        xb = P[2 * k + 2]
+        yb = P[2 * k + 3]
+        for j in range(m):
+            i = np.uint64(j)
+            s, c = _sincos32(t[i])
+            xb[i] = xa[i] + lk * c
+            yb[i] = ya[i] + lk * s
+
+
+@numba.njit(cache=True, fastmath=True, inline="always")
+def _chunk_gaps_n(P, i0, n, lengths, cx, cy, r2, link_obs, link_cnt, gap):
+    """Least squared gaps gap[i0:i0+n] over every link of an n-link arm (approximate)."""
+    base = np.uint64(i0)
+    for j in range(n):
+        gap[base + np.uint64(j)] = _F(FAR_SQ)
+    for k in range(lengths.shape[0]):
+        link_sq = _F(lengths[k] * lengths[k])
+        for j in range(link_cnt[k]):
+            o = link_obs[k, j]
+            _link_gap(P, k, i0, n, _F(cx[o]), _F(cy[o]), _F(r2[o]), link_sq, gap)
+
+
+@numba.njit(cache=True)
+def batch_workspace_n(n_links, width):
+    """Workspace of :func:`batch_collide_n` for up to ``width`` configurations of n links.
+
+    Parameters
+    ----------
+    n_links : int
+        The arm's number of links n.
+    width : int
+        The most configurations one call will check.
+
+    Returns
+    -------
+    P : numpy.ndarray
+        float32 (3n + 2, width), zero: positions (rows 0 .. 2n + 1) and link angles (rows
+        2n + 2 .. 3n + 1).
+    acc : numpy.ndarray
+        float64 (width,): running angle sums.
+    gap : numpy.ndarray
+        float32 (width,): the least squared gaps.
+    hit : numpy.ndarray
+        bool (width,): the collision flags.
+    """
+    return (
+        np.zeros((3 * n_links + 2, width), dtype=np.float32),
+        np.empty(width),
+        np.empty(width, dtype=np.float32),
+        np.empty(width, dtype=np.bool_),
+    )
+
+
+@numba.njit(cache=True, fastmath=True)
+def _approximate_flags_n(Q, m, lengths, tables, P, acc, gap, hit):
+    """The single-precision part of :func:`batch_collide_n`: gaps and flags; whether any
+    configuration lies inside the band (a function of its own, so that the exact check is
+    not compiled with this function's fast-math flags, which numba passes on to callees)."""
+    # the angles are P's last n rows; taking their first row from the shapes (not as
+    # 2 n + 2 from the lengths) was measured to let LLVM vectorise the kinematics, 7x faster
+    row0 = P.shape[0] - Q.shape[0]
+    _angles32_n(Q, m, acc, P, row0)
+    _forward32_n(P, m, lengths, row0)
+    cx = tables.cx
+    cy = tables.cy
+    r2 = tables.r2
+    link_obs = tables.link_obs
+    link_cnt = tables.link_cnt
+    band = _F(CONTACT_BAND)
+    full = m - m % CHUNK
+    for i0 in range(0, full, CHUNK):
+        _chunk_gaps_n(P, i0, CHUNK, lengths, cx, cy, r2, link_obs, link_cnt, gap)
+    if full < m:
+        _chunk_gaps_n(P, full, m - full, lengths, cx, cy, r2, link_obs, link_cnt, gap)
+    unsure = False
+    for j in range(m):
+        i = np.uint64(j)
+        g = gap[i]
+        hit[i] = g < -band
+        unsure |= (g >= -band) & (g <= band)
+    return unsure
+
+
+@numba.njit(cache=True)
+def batch_collide_n(Q, m, lengths, tables, P, acc, gap, hit):
+    """Collision flags of a batch of configurations of an n-link arm, laid out per joint.
+
+    The flags are those of :func:`primsel.motion.collision.config_collides_q`,
+    configuration by configuration; the organisation is that of :func:`batch_collide`
+    (chunks of :data:`CHUNK`, every reachable obstacle against every link, the exact check
+    inside the band of :data:`CONTACT_BAND`). The exact check runs in this function, which
+    is compiled without fast-math, on a contiguous copy of the configuration: the
+    arithmetic of :func:`~primsel.motion.collision.config_collides_q` called anywhere else
+    (numba passes a caller's fast-math flags on to the functions it calls, which would let
+    LLVM fuse multiply-adds and round differently at a grazing contact).
+
+    Parameters
+    ----------
+    Q : numpy.ndarray
+        (n, >= m) joint angles, configuration i in column i.
+    m : int
+        Number of configurations to check.
+    lengths : numpy.ndarray
+        Link lengths (n,).
+    tables : ObstacleTables
+        The obstacle tables of one problem (``link_obs`` (n, M), ``link_cnt`` (n,)).
+    P, acc, gap : numpy.ndarray
+        Workspace from :func:`batch_workspace_n` (width >= m).
+    hit : numpy.ndarray
+        bool (>= m,) output: ``hit[i]`` is set to whether configuration i collides.
+    """
+    if _approximate_flags_n(Q, m, lengths, tables, P, acc, gap, hit):
+        band = _F(CONTACT_BAND)
+        nj = lengths.shape[0]
+        q = np.empty(nj)
+        for i in range(m):
+            g = gap[i]
+            if -band <= g <= band:
+                for k in range(nj):
+                    q[k] = Q[k, i]
+                hit[i] = config_collides_q(
+                    q, lengths, tables.cx, tables.cy, tables.r2, tables.link_obs, tables.link_cnt
                 )

@@ -1,4 +1,10 @@
-"""The Python entry points of the compiled kernel: :func:`failure_rates`, :func:`adapt_once`."""
+"""The Python entry points of the compiled kernel: :func:`failure_rates`, :func:`adapt_once`.
+
+Both take the arm's kernel: the paper's 4-link arm runs
+:mod:`primsel.motion.adaptation.kernel` (the joints as scalars, its fast path), every other
+number of links :mod:`primsel.motion.adaptation.kernel_n` (the joints as arrays); both give
+the numpy reference's outcomes (:mod:`primsel.motion.adaptation.reference`).
+"""
 
 from __future__ import annotations
 
@@ -10,6 +16,7 @@ import numba
 import numpy as np
 
 from primsel.motion.adaptation.kernel import adapt_trial, pairs_initially_free, run_trials
+from primsel.motion.adaptation.kernel_n import adapt_trial_n, pairs_initially_free_n, run_trials_n
 from primsel.motion.adaptation.packing import (
     ObstacleTables,
     PackedPaths,
@@ -21,6 +28,7 @@ from primsel.motion.adaptation.packing import (
 from primsel.motion.adaptation.params import DEFAULT_PARAMS, AdaptParams
 from primsel.motion.arm import DEFAULT_ARM, Arm
 from primsel.motion.collision import check_path_array, densify
+from primsel.motion.geometry import N_LINKS
 from primsel.motion.problems import Problem
 from primsel.motion.rng import seed_key, trial_key
 
@@ -43,6 +51,13 @@ def _validate_pairs(pair_problem_ids, pair_primitive_ids, n_problems, n_paths, p
     return prob, prim
 
 
+def _kernels(arm: Arm):
+    """``(adapt_trial, pairs_initially_free, run_trials)`` of the arm's kernel."""
+    if arm.n_links == N_LINKS:
+        return adapt_trial, pairs_initially_free, run_trials
+    return adapt_trial_n, pairs_initially_free_n, run_trials_n
+
+
 def pack_pairs(paths, problems, prob, prim, lengths, resolution):
     """The kernel's inputs for pairs (problems[prob[p]], paths[prim[p]]).
 
@@ -52,11 +67,11 @@ def pack_pairs(paths, problems, prob, prim, lengths, resolution):
     Parameters
     ----------
     paths, problems : sequence
-        Waypoint paths (m_j, 4) and problems, indexed by ``prim`` and ``prob``.
+        Waypoint paths (m_j, n) and problems, indexed by ``prim`` and ``prob``.
     prob, prim : numpy.ndarray
         int64 (n_pairs,) problem and path ids (validated by the caller).
     lengths : numpy.ndarray
-        Link lengths (4,).
+        Link lengths (n,): the arm's n links (every used path must have n columns).
     resolution : float
         Resolution e of the densified paths.
 
@@ -72,7 +87,7 @@ def pack_pairs(paths, problems, prob, prim, lengths, resolution):
     used_prob, prob_local = np.unique(prob, return_inverse=True)
     used_prim, prim_local = np.unique(prim, return_inverse=True)
     tables = ObstacleTables.stack([problems[i] for i in used_prob], lengths)
-    packed = PackedPaths.build([paths[j] for j in used_prim], resolution)
+    packed = PackedPaths.build([paths[j] for j in used_prim], resolution, len(lengths))
     pairs = Pairs(
         np.ascontiguousarray(prob_local, dtype=np.int64),
         np.ascontiguousarray(prim_local, dtype=np.int64),
@@ -106,8 +121,8 @@ def failure_rates(
     Parameters
     ----------
     paths : sequence of numpy.ndarray or None
-        ``paths[j]`` is primitive j's waypoint path (m_j, 4); None for an unsolved problem
-        (no pair may use it).
+        ``paths[j]`` is primitive j's waypoint path (m_j, n), n the arm's links; None for an
+        unsolved problem (no pair may use it).
     problems : sequence of Problem
         ``problems[i]`` is the problem with id i.
     pair_problem_ids, pair_primitive_ids : array_like of int
@@ -121,7 +136,8 @@ def failure_rates(
     params : AdaptParams
         The adaptation parameters.
     arm : Arm
-        The arm.
+        The arm, of any number of links n >= 2 (the 4-link kernel for 4, the n-link one
+        otherwise: the same outcomes as the numpy reference either way).
     return_trials : bool
         Also return the per-trial arrays of the colliding pairs.
 
@@ -140,7 +156,8 @@ def failure_rates(
     ------
     ValueError
         If ``n_trials < 1``, the pair arrays differ in length or do not
-        index ``problems`` and ``paths``, a pair uses a None path, or a used path is invalid.
+        index ``problems`` and ``paths``, a pair uses a None path, or a used path is invalid
+        (not of shape (m, n) for the arm's n links, or not finite).
     TypeError
         If ``params`` is not an :class:`AdaptParams` or a used problem is not a Problem.
     """
@@ -154,13 +171,14 @@ def failure_rates(
     n_pairs = prob.size
     t_start = time.perf_counter()
     lengths = arm.lengths
+    _trial, initially_free, trials_kernel = _kernels(arm)
     tables, packed, pairs = pack_pairs(paths, problems, prob, prim, lengths, params.resolution)
 
     free = np.zeros(n_pairs, dtype=np.bool_)
     endpoint_bad = np.zeros(n_pairs, dtype=np.bool_)
     first_checks = np.zeros(n_pairs, dtype=np.int64)
     if n_pairs:
-        pairs_initially_free(
+        initially_free(
             pairs, packed, tables, lengths, params.resolution, free, endpoint_bad, first_checks
         )
     colliding = ~free & ~endpoint_bad
@@ -173,7 +191,7 @@ def failure_rates(
     out = TrialOutcomes.empty(n_items)
     t_trials = time.perf_counter()
     if n_items:
-        run_trials(
+        trials_kernel(
             trials,
             pairs,
             packed,
@@ -258,7 +276,7 @@ def adapt_once(
     Parameters
     ----------
     path : numpy.ndarray
-        Waypoint path (m, 4).
+        Waypoint path (m, n), n the arm's links.
     problem : Problem
         The problem to adapt the path to.
     seed : int
@@ -270,7 +288,7 @@ def adapt_once(
     params : AdaptParams
         The adaptation parameters.
     arm : Arm
-        The arm.
+        The arm, of any number of links n >= 2.
 
     Returns
     -------
@@ -290,7 +308,7 @@ def adapt_once(
     TypeError
         If ``problem`` is not a :class:`~primsel.motion.problems.Problem`.
     """
-    path = check_path_array(path)
+    path = check_path_array(path, n_links=arm.n_links)
     if not isinstance(problem, Problem):
         raise TypeError(f"problem must be a Problem, got {type(problem).__name__}")
     tables = ObstacleTables.stack([problem], arm.lengths).of(0)
@@ -298,7 +316,7 @@ def adapt_once(
     key = trial_key(
         seed_key(seed, stream), np.uint64(problem_id), np.uint64(primitive_id), np.uint64(trial)
     )
-    ok, rounds, chk, _cap, _ratio = adapt_trial(
+    ok, rounds, chk, _cap, _ratio = _kernels(arm)[0](
         C, np.uint64(key), arm.lengths, tables, TrialSettings.build(params, arm.joint_limit)
     )
     return bool(ok), densify(C, params.resolution), int(rounds), int(chk)

@@ -1,5 +1,9 @@
 """The compiled adaptation kernel (numba): segment checks, one trial, the parallel drivers.
 
+This is the paper's 4-link arm's kernel, the joint angles as separate scalars (its fast
+path); :mod:`primsel.motion.adaptation.kernel_n` is the same kernel for any number of
+links, with the same outcomes on a 4-link arm.
+
 The procedure is described in :mod:`primsel.motion.adaptation`;
 :mod:`primsel.motion.adaptation.reference` performs the same operations in plain numpy.
 Arguments are grouped in the named tuples of :mod:`primsel.motion.adaptation.packing`;

@@ -21,10 +21,10 @@ from primsel.motion.problems import Problem
 class ObstacleTables(NamedTuple):
     """Padded obstacle tables for the compiled checker (see ``arm.obstacle_tables``).
 
-    For one problem the shapes are ``cx``, ``cy``, ``r2`` (M,), ``link_obs`` (4, M) int64 and
-    ``link_cnt`` (4,) int64; :meth:`stack` builds them stacked over P problems, with a
-    leading axis P. ``link_obs[..., k, :link_cnt[..., k]]`` lists the obstacles link k can
-    reach.
+    For one problem of an n-link arm the shapes are ``cx``, ``cy``, ``r2`` (M,), ``link_obs``
+    (n, M) int64 and ``link_cnt`` (n,) int64; :meth:`stack` builds them stacked over P
+    problems, with a leading axis P. ``link_obs[..., k, :link_cnt[..., k]]`` lists the
+    obstacles link k can reach.
     """
 
     cx: np.ndarray
@@ -42,7 +42,7 @@ class ObstacleTables(NamedTuple):
         problems : sequence of Problem
             The problems (none gives empty tables, for an empty set of pairs).
         lengths : numpy.ndarray
-            Link lengths (4,), which decide the obstacles each link can reach.
+            Link lengths (n,), one per link, which decide the obstacles each link can reach.
 
         Returns
         -------
@@ -56,12 +56,13 @@ class ObstacleTables(NamedTuple):
         """
         m = max(1, max((p.n_obstacles for p in problems), default=0))
         n = len(problems)
+        reach = np.cumsum(np.asarray(lengths, dtype=np.float64).reshape(-1))
+        n_links = reach.shape[0]
         cx = np.zeros((n, m))
         cy = np.zeros((n, m))
         r2 = np.zeros((n, m))
-        link_obs = np.zeros((n, N_LINKS, m), dtype=np.int64)
-        link_cnt = np.zeros((n, N_LINKS), dtype=np.int64)
-        reach = np.cumsum(lengths)
+        link_obs = np.zeros((n, n_links, m), dtype=np.int64)
+        link_cnt = np.zeros((n, n_links), dtype=np.int64)
         for i, p in enumerate(problems):
             if not isinstance(p, Problem):
                 raise TypeError(f"problems[{i}] is {type(p).__name__}, not Problem")
@@ -70,7 +71,7 @@ class ObstacleTables(NamedTuple):
             cy[i, :k] = p.centres[:, 1]
             r2[i, :k] = p.radii * p.radii
             gap = np.hypot(p.centres[:, 0], p.centres[:, 1]) - p.radii
-            for j in range(N_LINKS):
+            for j in range(n_links):
                 idx = np.flatnonzero(gap < reach[j])
                 link_obs[i, j, : idx.size] = idx
                 link_cnt[i, j] = idx.size
@@ -93,36 +94,47 @@ class ObstacleTables(NamedTuple):
 
 
 class PackedPaths(NamedTuple):
-    """Primitive paths densified at e, concatenated: ``dense`` (N, 4), ``offsets`` (n+1,)."""
+    """Primitive paths densified at e, concatenated: ``dense`` (N, n_links), ``offsets`` (m+1,)."""
 
     dense: np.ndarray
     offsets: np.ndarray
 
     @classmethod
-    def build(cls, paths: Sequence[np.ndarray | None], resolution: float) -> PackedPaths:
+    def build(
+        cls, paths: Sequence[np.ndarray | None], resolution: float, n_links: int = N_LINKS
+    ) -> PackedPaths:
         """Densify and concatenate ``paths``; a None path is stored as an empty one.
 
         Parameters
         ----------
         paths : sequence of numpy.ndarray or None
-            Waypoint paths (m_j, 4).
+            Waypoint paths (m_j, n_links).
         resolution : float
             Discretisation resolution e.
+        n_links : int
+            The arm's number of links (the columns of every path): 4, the paper's arm, by
+            default.
 
         Returns
         -------
         PackedPaths
             Path j is ``dense[offsets[j]:offsets[j + 1]]``.
+
+        Raises
+        ------
+        ValueError
+            If a path is not a valid (m_j, n_links) path
+            (:func:`primsel.motion.collision.check_path_array`).
         """
         dens = []
         for i, p in enumerate(paths):
             if p is None:
-                dens.append(np.zeros((0, N_LINKS)))
+                dens.append(np.zeros((0, n_links)))
             else:
-                dens.append(densify(check_path_array(p, f"paths[{i}]"), resolution))
+                dens.append(densify(check_path_array(p, f"paths[{i}]", n_links), resolution))
         offsets = np.zeros(len(dens) + 1, dtype=np.int64)
         offsets[1:] = np.cumsum([d.shape[0] for d in dens])
-        dense = np.ascontiguousarray(np.concatenate(dens)) if dens else np.zeros((0, N_LINKS))
+        dense = np.ascontiguousarray(np.concatenate(dens)) if dens else np.zeros((0, n_links))
         return cls(dense, offsets)
 
     def path(self, i: int) -> np.ndarray:
@@ -136,7 +148,8 @@ class PackedPaths(NamedTuple):
         Returns
         -------
         numpy.ndarray
-            View ``dense[offsets[i]:offsets[i + 1]]``, (n_i, 4); (0, 4) for a None path.
+            View ``dense[offsets[i]:offsets[i + 1]]``, (n_i, n_links); (0, n_links) for a
+            None path.
         """
         return self.dense[self.offsets[i] : self.offsets[i + 1]]
 

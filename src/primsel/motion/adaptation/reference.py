@@ -4,7 +4,8 @@ Written for readability, one trial at a time, vectorised only within a round; it
 procedure described in :mod:`primsel.motion.adaptation` step by step with the IEEE
 operations of :func:`primsel.motion.collision.config_collides` (the polynomial
 ``sincos_np``, the same segment-circle formula) and the counter-based generator's numpy
-twin. The kernel computes its collision flags differently
+twin, for an arm of any number of links n (the kernel's draw rule for the n normals of a
+displacement: :func:`perturbation_np`). The kernel computes its collision flags differently
 (:mod:`primsel.motion.adaptation.batch`) but provably decides every configuration as this
 arithmetic does, so outcomes, round counts and check counts are equal exactly; this module
 does not import the kernel. It is ~50-100x slower and is used by tests, by the benchmark, and
@@ -22,16 +23,48 @@ import numpy as np
 from primsel.motion.adaptation.params import DEFAULT_PARAMS, AdaptParams
 from primsel.motion.arm import DEFAULT_ARM, Arm
 from primsel.motion.collision import check_path_array, obstacle_tables
-from primsel.motion.geometry import N_LINKS, sincos_np
+from primsel.motion.geometry import sincos_np
 from primsel.motion.problems import Problem
 from primsel.motion.rng import normal_pair_np, seed_key, trial_key_np
 
 
 def _steps(C: np.ndarray, resolution: float) -> np.ndarray:
-    """k_i = max(1, ceil(max_j |C[i+1,j]-C[i,j]| / e)) for every segment."""
-    d = np.abs(C[1:] - C[:-1])
-    dmax = np.maximum(np.maximum(d[:, 0], d[:, 1]), np.maximum(d[:, 2], d[:, 3]))
+    """k_i = max(1, ceil(max_j |C[i+1,j]-C[i,j]| / e)) for every segment (max is exact)."""
+    dmax = np.abs(C[1:] - C[:-1]).max(axis=1)
     return np.maximum(1, np.ceil(dmax / resolution).astype(np.int64))
+
+
+def perturbation_np(key, counter: int, n_joints: int, sigma: float):
+    """The displacement of one colliding range: n normals scaled by sigma (the draw rule).
+
+    The normals are the pairs ``normal_pair_np(key, counter + 2 p)``, p = 0 .. ceil(n/2) - 1,
+    in order, the second normal of the last pair unused when n is odd; the counter advances
+    by ``2 ceil(n/2)``. At n = 4: the pairs at ``counter`` and ``counter + 2``, advanced by 4.
+
+    Parameters
+    ----------
+    key : numpy.uint64
+        The trial's random key.
+    counter : int
+        The trial's draw counter before the range.
+    n_joints : int
+        The arm's number of joints n >= 1.
+    sigma : float
+        Standard deviation (rad).
+
+    Returns
+    -------
+    delta : numpy.ndarray
+        float64 (n,), ``sigma * z``.
+    counter : int
+        The counter after the range.
+    """
+    n_pairs = (n_joints + 1) // 2
+    z0, z1 = normal_pair_np(key, counter + 2 * np.arange(n_pairs))
+    z = np.empty(2 * n_pairs)
+    z[0::2] = z0
+    z[1::2] = z1
+    return sigma * z[:n_joints], counter + 2 * n_pairs
 
 
 def densify_np(path: np.ndarray, resolution: float) -> np.ndarray:
@@ -40,16 +73,16 @@ def densify_np(path: np.ndarray, resolution: float) -> np.ndarray:
     Parameters
     ----------
     path : numpy.ndarray
-        Waypoint path (m, 4).
+        Waypoint path (m, n), any number n of joints.
     resolution : float
         Discretisation resolution e.
 
     Returns
     -------
     numpy.ndarray
-        The dense path (N, 4).
+        The dense path (N, n).
     """
-    path = check_path_array(path)
+    path = check_path_array(path, n_links=None)
     ks = _steps(path, resolution)
     q = _segment_configs(path, np.arange(path.shape[0] - 1), ks)
     return np.vstack([q, path[-1:]])
@@ -74,26 +107,27 @@ def collisions_np(q: np.ndarray, lengths: np.ndarray, tables) -> np.ndarray:
     Parameters
     ----------
     q : numpy.ndarray
-        Configurations (n, 4).
+        Configurations (p, n) of an n-link arm.
     lengths : numpy.ndarray
-        Link lengths (4,).
+        Link lengths (n,).
     tables : tuple
         ``(cx, cy, r2, link_obs, link_cnt)`` of one problem
-        (:func:`primsel.motion.collision.obstacle_tables`).
+        (:func:`primsel.motion.collision.obstacle_tables` for these ``lengths``).
 
     Returns
     -------
     numpy.ndarray
-        bool (n,), True where a configuration collides.
+        bool (p,), True where a configuration collides.
     """
     cx, cy, r2, link_obs, link_cnt = tables
     n = q.shape[0]
+    n_links = len(lengths)
     xs = [np.zeros(n)]
     ys = [np.zeros(n)]
     theta = q[:, 0]
     x = np.zeros(n)
     y = np.zeros(n)
-    for k in range(N_LINKS):
+    for k in range(n_links):
         if k:
             theta = theta + q[:, k]
         s, c = sincos_np(theta)
@@ -102,7 +136,7 @@ def collisions_np(q: np.ndarray, lengths: np.ndarray, tables) -> np.ndarray:
         xs.append(x)
         ys.append(y)
     hit = np.zeros(n, dtype=bool)
-    for k in range(N_LINKS):
+    for k in range(n_links):
         obs = link_obs[k, : link_cnt[k]]
         if obs.size == 0:
             continue
@@ -159,11 +193,11 @@ def adapt_trial_np(
     Parameters
     ----------
     dense : numpy.ndarray
-        The primitive path densified at e (n, 4): the initial control points (not modified).
+        The primitive path densified at e (N, n): the initial control points (not modified).
     key : numpy.uint64
         The trial's random key (:func:`primsel.motion.rng.trial_key_np`).
     lengths : numpy.ndarray
-        Link lengths (4,).
+        Link lengths (n,).
     tables : tuple
         ``(cx, cy, r2, link_obs, link_cnt)`` of the problem.
     params : AdaptParams
@@ -196,12 +230,7 @@ def adapt_trial_np(
     for r in range(1, params.max_rounds + 1):
         dirty = np.zeros(n - 1, dtype=bool)
         for a, b in _ranges(col, params.merge_gap):
-            z0, z1 = normal_pair_np(key, counter)
-            z2, z3 = normal_pair_np(key, counter + 2)
-            counter += 4
-            delta = np.array(
-                [params.sigma * z0, params.sigma * z1, params.sigma * z2, params.sigma * z3]
-            )
+            delta, counter = perturbation_np(key, counter, C.shape[1], params.sigma)
             lo, hi = max(a - taper, 1), min(b + taper, n - 2)
             if lo > hi:
                 continue
@@ -248,7 +277,7 @@ def failure_rates_reference(
     Parameters
     ----------
     paths : sequence of numpy.ndarray or None
-        ``paths[j]`` is primitive j's waypoint path (m_j, 4).
+        ``paths[j]`` is primitive j's waypoint path (m_j, n), n the arm's links.
     problems : sequence of Problem
         ``problems[i]`` is the problem with id i.
     pair_problem_ids, pair_primitive_ids : array_like of int
@@ -262,7 +291,7 @@ def failure_rates_reference(
     params : AdaptParams
         The adaptation parameters.
     arm : Arm
-        The arm.
+        The arm, of any number of links.
 
     Returns
     -------
@@ -276,7 +305,8 @@ def failure_rates_reference(
     Raises
     ------
     ValueError
-        If the pair arrays differ in length.
+        If the pair arrays differ in length, or a used path does not have the arm's number
+        of joints.
     """
     prob = np.asarray(pair_problem_ids, dtype=np.int64).reshape(-1)
     prim = np.asarray(pair_primitive_ids, dtype=np.int64).reshape(-1)
@@ -301,7 +331,9 @@ def failure_rates_reference(
     for p in range(n_pairs):
         problem = problems[prob[p]]
         tables = obstacle_tables(lengths, problem.centres, problem.radii)
-        dense = densify_np(paths[prim[p]], params.resolution)
+        dense = densify_np(
+            check_path_array(paths[prim[p]], f"paths[{prim[p]}]", arm.n_links), params.resolution
+        )
         if collisions_np(dense[[0, -1]], lengths, tables).any():
             endpoint_bad[p] = True
             rates[p] = 1.0
