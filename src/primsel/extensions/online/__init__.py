@@ -15,8 +15,10 @@ The robot is a motion domain (:mod:`primsel.motion.domain`); the collision-count
 
 Modules
 -------
-pipeline  the selection adapters and the run loops (:func:`run_online`, and
-          :func:`run_planner_baseline` for planning the same problems from scratch)
+pipeline  the selection adapters and the run loop (:func:`run_online`, with a PRM* or an
+          RRTConnect fallback)
+planners  the planners: the fallback, :func:`run_planner_baseline` for planning the same
+          problems from scratch, :func:`run_cost_threshold` for PRM* run to a path length
 stats     the summary statistics of the runs, with paired bootstrap intervals
 study     one method on a motion study's data (:func:`run_method`, a workflow job)
 
@@ -30,6 +32,7 @@ from primsel.extensions.online.pipeline import (
     run_online,
     run_planner_baseline,
 )
+from primsel.extensions.online.planners import run_cost_threshold
 from primsel.extensions.online.stats import (
     SUMMARY_SETS,
     online_rows,
@@ -46,7 +49,9 @@ __all__ = [
     "online_rows",
     "online_summary",
     "plan_seed",
+    "run_cost_threshold",
     "run_method",
+    "run_cost_threshold",
     "run_online",
     "run_planner_baseline",
     "speedup_interval",

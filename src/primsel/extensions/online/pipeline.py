@@ -19,10 +19,16 @@ Readings and choices:
   problems and paths are the domain's, adapted by ``domain.adapt_once`` and planned by
   :func:`~primsel.motion.planning.plan` in the domain. The collision-count selectors count
   collisions of the planar arm and refuse other domains.
-* Planners: :func:`primsel.motion.planning.plan` with ``planner="prmstar"`` (for
-  ``plan_time_s``, or to a fixed roadmap size) or ``planner="rrtconnect"`` (stopped at the
-  first solution, ``time_limit_s`` only a cap); both simplify and verify the path with the
-  domain's ``path_is_valid`` (for the arm: every motion certified free).
+* Planners (:mod:`primsel.extensions.online.planners`, which also holds the from-scratch
+  baselines; :func:`run_planner_baseline` and :func:`plan_seed` are re-exported here): the
+  fallback is :func:`primsel.motion.planning.plan` with ``planner="prmstar"`` (for
+  ``plan_time_s``, or to a fixed roadmap size; the default) or ``planner="rrtconnect"``
+  (stopped at the first solution, ``plan_time_s`` only a cap); both simplify and verify the
+  path with the domain's ``path_is_valid`` (for the arm: every motion certified free).
+* Simplified lengths (``simplify=True``): an adapted solution is shortcut with
+  :func:`~primsel.motion.planning.simplify_path`, the calls ``plan`` applies to its own
+  paths, after the timed stages (its time is ``simplify_s``), so the pipeline's shortest
+  deliverable path can be set against a planner's.
 * Certification of an adaptation: the adaptation decides success with checks at its
   resolution e (the paper's semantics, which the failure-rate costs keep). An adapted path
   is returned as a solution only when it also passes ``domain.path_is_valid`` (for the arm
@@ -31,8 +37,8 @@ Readings and choices:
   (``adapt_certified`` False with ``adapt_success`` True). Its time is part of
   ``adapt_s``.
 
-Every OMPL object stays inside :func:`~primsel.motion.planning.plan`; only numpy arrays and
-dicts leave.
+Every OMPL object stays inside :mod:`primsel.motion.planning`; only numpy arrays and dicts
+leave.
 """
 
 from __future__ import annotations
@@ -42,99 +48,17 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from primsel.motion.domain import MotionDomain, as_domain
-from primsel.motion.planning import (
-    DEFAULT_RESOLUTION,
-    PLANNERS,
-    PlanResult,
-    path_length,
-    plan,
+from primsel.extensions.online.planners import (
+    check_planner,
+    check_problems,
+    plan_seed,
+    run_planner,
+    run_planner_baseline,
+    warm_planner,
 )
-from primsel.seeding import derive_seed
+from primsel.motion.domain import MotionDomain, as_domain
+from primsel.motion.planning import PLANNERS, path_length, simplify_path
 from primsel.selection.simple import RandomSelector
-
-# --------------------------------------------------------------------------- planners
-
-
-def plan_seed(seed: int, problem_id: int) -> int:
-    """The planner seed of a problem, shared by the fallback and the from-scratch baseline.
-
-    Parameters
-    ----------
-    seed : int
-        The run's seed.
-    problem_id : int
-        The problem's stable id.
-
-    Returns
-    -------
-    int
-        ``derive_seed(seed, "online-plan", problem_id)`` reduced below 2**31 - 1 (OMPL's
-        seed range).
-    """
-    return derive_seed(int(seed), "online-plan", int(problem_id)) % (2**31 - 1)
-
-
-def _run_planner(
-    name: str,
-    problem,
-    domain: MotionDomain,
-    seed: int,
-    time_limit_s: float,
-    resolution: float,
-    n_vertices: int | None = None,
-) -> PlanResult:
-    """``plan`` with planner ``name``: for ``time_limit_s`` (RRTConnect: a cap), or PRM* to
-    ``n_vertices`` roadmap vertices when given."""
-    return plan(
-        problem,
-        domain,
-        seed=seed,
-        termination="time" if n_vertices is None else "vertices",
-        time_limit_s=time_limit_s,
-        n_vertices=n_vertices or 3,
-        resolution=resolution,
-        planner=name,
-    )
-
-
-def _warm_planner(name: str, domain: MotionDomain, resolution: float) -> None:
-    """Import OMPL and run the planner once on an empty problem (untimed)."""
-    empty = domain.empty_problem()
-    if name == "prmstar":
-        plan(empty, domain, termination="vertices", n_vertices=3, resolution=resolution)
-    else:
-        plan(empty, domain, time_limit_s=0.05, resolution=resolution, planner=name)
-
-
-# --------------------------------------------------------------------------- inputs
-
-
-def _check_problems(problems, problem_ids) -> tuple[list, np.ndarray]:
-    """The problems as a list (opaque: only the domain reads them) and their ids."""
-    problems = list(problems)
-    if not problems:
-        raise ValueError("need at least one problem")
-    if problem_ids is None:
-        ids = np.arange(len(problems), dtype=np.int64)
-    else:
-        ids = np.asarray(problem_ids)
-        if ids.shape != (len(problems),):
-            raise ValueError(f"problem_ids must have shape ({len(problems)},), got {ids.shape}")
-        if not np.issubdtype(ids.dtype, np.integer) or np.any(ids < 0):
-            raise ValueError("problem_ids must be non-negative integers")
-        ids = ids.astype(np.int64)
-    return problems, ids
-
-
-def _check_planner(name, allow_none: bool = False) -> str | None:
-    if name is None and allow_none:
-        return None
-    if name not in PLANNERS:
-        allowed = PLANNERS + ((None,) if allow_none else ())
-        raise ValueError(f"planner must be one of {allowed}, got {name!r}")
-    return name
-
 
 # --------------------------------------------------------------------------- selection
 
@@ -249,6 +173,7 @@ def run_online(
     return_paths: bool = False,
     progress: Callable[[int, dict], None] | None = None,
     fallback_vertices: int | None = None,
+    simplify: bool = False,
 ) -> dict:
     """Run select -> adapt once -> (on failure) plan from scratch on every problem.
 
@@ -283,7 +208,8 @@ def run_online(
         The adaptation trial's index in that stream.
     warmup : bool
         Call ``select(0)``, one adaptation and one path check in
-        ``domain.empty_problem()`` and the fallback planner once, untimed, before the loop.
+        ``domain.empty_problem()`` (and, with ``simplify``, one shortcut) and the fallback
+        planner once, untimed, before the loop.
     return_paths : bool
         Also return the final paths.
     progress : callable, optional
@@ -292,6 +218,11 @@ def run_online(
     fallback_vertices : int, optional
         Stop the PRM* fallback at this roadmap size instead of after ``plan_time_s``
         (repeatable whatever the machine's speed; the tests use it).
+    simplify : bool
+        Also shortcut each adapted solution with
+        :func:`~primsel.motion.planning.simplify_path` (the shortcutting the planners apply
+        to their own paths; seeded with :func:`plan_seed`), timed apart from ``total_s``,
+        so a pipeline path and a planned one can be compared like with like.
 
     Returns
     -------
@@ -305,7 +236,13 @@ def run_online(
         ``fallback_solve_s`` (time inside OMPL's solve), ``total_s`` (sum of the stages),
         ``success`` (a verified path came out), ``path_length`` (state-space length of the
         final path, NaN without one); with ``return_paths`` also ``paths``, a list of the
-        final (m, state_dim) paths (None without one).
+        final (m, state_dim) paths (None without one). With ``simplify`` also
+        ``path_length_simplified`` (the adapted path's length after
+        :func:`~primsel.motion.planning.simplify_path`; a planned path's ``path_length``,
+        which ``plan`` has already shortcut unless the shortcut failed verification; NaN
+        without a path) and ``simplify_s`` (wall
+        time of that call, 0 for a planned path: ``total_s + simplify_s`` is the time to
+        the shortcut path), and with ``return_paths`` ``paths_simplified``.
     """
     if fallback_vertices is not None and (
         isinstance(fallback_vertices, bool)
@@ -318,8 +255,8 @@ def run_online(
         adapt_params = domain.adapt_params()
     if not plan_time_s > 0:
         raise ValueError(f"plan_time_s must be positive, got {plan_time_s}")
-    fallback = _check_planner(fallback, allow_none=True)
-    problems, ids = _check_problems(problems, problem_ids)
+    fallback = check_planner(fallback, allow_none=True)
+    problems, ids = check_problems(problems, problem_ids)
     if paths is None or isinstance(paths, np.ndarray) or len(paths) == 0:
         raise ValueError("paths must be a non-empty sequence of library waypoint paths")
     paths = list(paths)
@@ -348,8 +285,13 @@ def run_online(
             params=adapt_params,
         )
         domain.path_is_valid(some, empty, res)
+        if simplify:
+            try:
+                simplify_path(some, empty, domain, resolution=res)
+            except ValueError:  # invalid in the empty problem: OMPL is loaded all the same
+                pass
         if fallback is not None:
-            _warm_planner(fallback, domain, res)
+            warm_planner(fallback, domain, res)
 
     out = {
         "problem_id": ids.copy(),
@@ -368,7 +310,11 @@ def run_online(
         "success": np.zeros(n, dtype=bool),
         "path_length": np.full(n, np.nan),
     }
+    if simplify:
+        out["path_length_simplified"] = np.full(n, np.nan)
+        out["simplify_s"] = np.zeros(n)
     final: list[np.ndarray | None] = [None] * n
+    short: list[np.ndarray | None] = [None] * n
     for i, problem in enumerate(problems):
         t0 = time.perf_counter()
         j = select(i)
@@ -402,7 +348,7 @@ def run_online(
             out["path_length"][i] = path_length(adapted)
             final[i] = adapted
         elif fallback is not None:
-            r = _run_planner(
+            r = run_planner(
                 fallback,
                 problem,
                 domain,
@@ -420,84 +366,20 @@ def run_online(
                 out["path_length"][i] = r.cost
                 final[i] = r.path
         out["total_s"][i] = out["select_s"][i] + out["adapt_s"][i] + out["fallback_s"][i]
+        if simplify and final[i] is not None:
+            short[i], out["path_length_simplified"][i] = final[i], out["path_length"][i]
+            if certified:  # an adapted path; a planned one is already shortcut
+                t3 = time.perf_counter()
+                short[i], out["path_length_simplified"][i] = simplify_path(
+                    adapted, problem, domain, seed=plan_seed(seed, ids[i]), resolution=res
+                )
+                out["simplify_s"][i] = time.perf_counter() - t3
         if progress is not None:
             progress(i + 1, out)
     if return_paths:
         out["paths"] = final
-    return out
-
-
-def run_planner_baseline(
-    problems: Sequence,
-    domain: MotionDomain | None = None,
-    planner: str = "prmstar",
-    time_limit_s: float = 1.0,
-    seed: int = 0,
-    *,
-    problem_ids=None,
-    resolution: float = DEFAULT_RESOLUTION,
-    warmup: bool = True,
-    progress: Callable[[int, dict], None] | None = None,
-) -> dict[str, np.ndarray]:
-    """Plan every problem from scratch, seeded as the online fallback (:func:`plan_seed`).
-
-    Parameters
-    ----------
-    problems : sequence of n problems
-        The problems (of ``domain``).
-    domain : MotionDomain or Arm, optional
-        The robot; None: the default arm.
-    planner : {"prmstar", "rrtconnect"}
-        PRM* for ``time_limit_s`` (the paper's baseline, 1 s) or RRTConnect to its first
-        solution.
-    time_limit_s : float
-        PRM*'s time, or RRTConnect's cap.
-    seed : int
-        The run's seed.
-    problem_ids : (n,) int array, optional
-        The problems' stable ids, keying the planner seeds (default 0..n-1).
-    resolution : float
-        The resolution e of the motion checks and the verification.
-    warmup : bool
-        Run the planner once in ``domain.empty_problem()``, untimed, before the loop.
-    progress : callable, optional
-        ``progress(done, out)`` as in :func:`run_online`.
-
-    Returns
-    -------
-    dict of (n,) arrays
-        ``problem_id``, ``total_s`` (wall time of the whole call: set-up, solve,
-        simplification, verification), ``solve_s`` (inside OMPL's solve), ``success``,
-        ``path_length`` (NaN when unsolved), ``vertices``.
-    """
-    planner = _check_planner(planner)
-    domain = as_domain(domain)
-    if not time_limit_s > 0:
-        raise ValueError(f"time_limit_s must be positive, got {time_limit_s}")
-    problems, ids = _check_problems(problems, problem_ids)
-    n = len(problems)
-    if warmup:
-        _warm_planner(planner, domain, resolution)
-    out = {
-        "problem_id": ids.copy(),
-        "total_s": np.zeros(n),
-        "solve_s": np.zeros(n),
-        "success": np.zeros(n, dtype=bool),
-        "path_length": np.full(n, np.nan),
-        "vertices": np.zeros(n, dtype=np.int64),
-    }
-    for i, problem in enumerate(problems):
-        t0 = time.perf_counter()
-        r = _run_planner(
-            planner, problem, domain, plan_seed(seed, ids[i]), time_limit_s, resolution
-        )
-        out["total_s"][i] = time.perf_counter() - t0
-        out["solve_s"][i] = r.seconds
-        out["success"][i] = r.solved
-        out["path_length"][i] = r.cost
-        out["vertices"][i] = r.vertices
-        if progress is not None:
-            progress(i + 1, out)
+        if simplify:
+            out["paths_simplified"] = short
     return out
 
 

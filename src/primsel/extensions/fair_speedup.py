@@ -1,0 +1,457 @@
+"""Fair speedups of the select -> adapt -> plan pipeline (not from the paper).
+
+The paper's five-fold speedup (V.B) is the formula T = (1 - f) t_adapt + f t_plan against
+t_plan with nominal times (0.1 s, 1 s). PRM* always spends its whole second, so that ratio is
+about 1 / f by construction: it compares a pipeline that stops at its first path with a
+planner that never stops early. Three comparisons that do not, from per-problem records of
+the same problems (dicts of (n,) arrays as :mod:`primsel.extensions.online` returns them):
+
+(a) **First solution against first solution**: the pipeline with an RRTConnect fallback
+    (``run_online(..., fallback="rrtconnect")``) against RRTConnect alone
+    (``run_planner_baseline(..., "rrtconnect")``): ratio of mean wall times
+    (:func:`first_solution_rows`).
+(b) **Equal path length**: per problem, the time an asymptotically optimal planner (PRM*,
+    BIT* / AIT* when the OMPL wheel has them) needs to reach a path as short as the
+    pipeline's simplified path (``run_cost_threshold`` with the thresholds
+    ``path_length_simplified`` of ``run_online(..., simplify=True)``), against the
+    pipeline's time to that path (``total_s + simplify_s``): ratio of means
+    (:func:`equal_length_rows`). The threshold is compared with the planner's
+    *unsimplified* solution (the only cost OMPL's termination sees); its returned path is
+    then shortcut as well, so the planner's time is an upper bound on its time to a
+    *delivered* path that short. A problem where the planner did not reach the threshold
+    within its cap is handled by ``unreached``: ``"cap"`` (default) counts the time it
+    spent, about the cap, so the planner's mean and the speedup are lower bounds (column
+    ``lower_bound``); ``"exclude"`` drops it (then the problems compared are the easier
+    ones). Problems without a pipeline path have no target and are left out (counted in
+    ``n_no_target``).
+(c) **The paper's formula** with nominal and with measured times
+    (:func:`primsel.motion.speedup.speedup_rows`, f = the measured fallback rate), beside
+    the measured ratio of mean times (:func:`formula_rows`).
+
+Every ratio is reported with a paired percentile bootstrap interval over problems
+(:func:`paired_bootstrap`: problems resampled with replacement, the same draw for every
+array of a comparison, the statistic recomputed; seeded, default 90 %, 2000 resamples).
+Speedups are reference / method: above 1 the pipeline is faster.
+
+Degenerate input: records with no problem, or of different problems, raise ``ValueError``;
+a comparison over an empty subset (e.g. no adapted problem, or no pipeline path at all)
+gives a row with ``n_problems`` 0 and NaN speedup and interval; a zero mean denominator
+gives NaN (in the point estimate and in any resample).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from primsel.motion.speedup import speedup_rows
+
+#: Coverage of the intervals.
+DEFAULT_LEVEL = 0.9
+
+#: The ways :func:`equal_length_rows` treats a problem whose threshold was not reached.
+UNREACHED_RULES = ("cap", "exclude")
+
+#: The columns of every row (missing values are NaN, or "" for text).
+COLUMNS = (
+    "comparison",
+    "problems",
+    "method",
+    "reference",
+    "n_problems",
+    "method_mean_s",
+    "reference_mean_s",
+    "speedup",
+    "speedup_lo",
+    "speedup_hi",
+    "method_success_rate",
+    "reference_success_rate",
+    "n_not_reached",
+    "n_no_target",
+    "unreached_rule",
+    "lower_bound",
+    "fallback_rate",
+)
+
+
+def ratio_of_means(num, den) -> float:
+    """mean(num) / mean(den); NaN for empty arrays or a zero mean denominator.
+
+    Parameters
+    ----------
+    num, den : (n,) array_like
+        Per-problem values (e.g. the reference's and the method's times).
+
+    Returns
+    -------
+    float
+    """
+    num = np.asarray(num, dtype=np.float64)
+    den = np.asarray(den, dtype=np.float64)
+    if num.size == 0 or den.size == 0 or den.mean() == 0.0:
+        return math.nan
+    return float(num.mean() / den.mean())
+
+
+def paired_bootstrap(
+    arrays: Sequence,
+    statistic: Callable[..., float],
+    *,
+    level: float = DEFAULT_LEVEL,
+    n_resamples: int = 2000,
+    seed: int = 0,
+) -> tuple[float, float]:
+    """Percentile interval of ``statistic(*arrays)`` over problems resampled in pairs.
+
+    Parameters
+    ----------
+    arrays : sequence of (n,) array_like
+        Per-problem values on the same n problems; every resample takes the same problems
+        from each.
+    statistic : callable
+        ``statistic(*resampled_arrays) -> float``.
+    level : float
+        Coverage, in (0, 1).
+    n_resamples : int
+        Number of resamples (>= 1).
+    seed : int
+        The resample indices are ``numpy.random.default_rng(seed).integers(0, n,
+        size=(n_resamples, n))``, row b the problems of resample b.
+
+    Returns
+    -------
+    (float, float)
+        The (1 - level) / 2 and (1 + level) / 2 quantiles of the resampled statistic;
+        (NaN, NaN) for n = 0 or when a resample's statistic is NaN.
+
+    Raises
+    ------
+    ValueError
+        For arrays of different lengths, a level outside (0, 1) or n_resamples < 1.
+    """
+    arrays = [np.asarray(a, dtype=np.float64) for a in arrays]
+    shapes = {a.shape for a in arrays}
+    if len(shapes) != 1 or arrays[0].ndim != 1:
+        raise ValueError(f"arrays must be 1-d of one length, got shapes {sorted(shapes)}")
+    if not 0.0 < level < 1.0:
+        raise ValueError(f"level must be in (0, 1), got {level}")
+    if int(n_resamples) < 1:
+        raise ValueError(f"n_resamples must be >= 1, got {n_resamples}")
+    n = arrays[0].shape[0]
+    if n == 0:
+        return math.nan, math.nan
+    idx = np.random.default_rng(seed).integers(0, n, size=(int(n_resamples), n))
+    values = np.array([statistic(*(a[row] for a in arrays)) for row in idx], dtype=np.float64)
+    if np.isnan(values).any():
+        return math.nan, math.nan
+    lo, hi = np.quantile(values, [(1.0 - level) / 2.0, (1.0 + level) / 2.0])
+    return float(lo), float(hi)
+
+
+def _row(**cols) -> dict:
+    """A row with every column of :data:`COLUMNS` (defaults NaN / "" / False)."""
+    text = {"comparison", "problems", "method", "reference", "unreached_rule"}
+    base = {c: ("" if c in text else math.nan) for c in COLUMNS}
+    base["lower_bound"] = False
+    unknown = set(cols) - set(COLUMNS)
+    if unknown:
+        raise KeyError(f"unknown columns {sorted(unknown)}")
+    return base | cols
+
+
+def _speedup_cols(t_method, t_ref, **boot) -> dict:
+    """n_problems, the two means, the speedup mean(t_ref) / mean(t_method) and its
+    interval."""
+    lo, hi = paired_bootstrap([t_ref, t_method], ratio_of_means, **boot)
+    return {
+        "n_problems": int(t_method.size),
+        "method_mean_s": float(t_method.mean()) if t_method.size else math.nan,
+        "reference_mean_s": float(t_ref.mean()) if t_ref.size else math.nan,
+        "speedup": ratio_of_means(t_ref, t_method),
+        "speedup_lo": lo,
+        "speedup_hi": hi,
+    }
+
+
+def _times(run: dict, key: str, name: str) -> np.ndarray:
+    t = np.asarray(run[key], dtype=np.float64)
+    if t.ndim != 1:
+        raise ValueError(f"{name}[{key!r}] must be 1-d, got shape {t.shape}")
+    return t
+
+
+def _check_same(runs: dict[str, dict]) -> int:
+    """The common number of problems of ``runs`` (name -> record); ValueError if they are
+    empty or not on the same problem ids."""
+    names = list(runs)
+    ids = np.asarray(runs[names[0]]["problem_id"])
+    if ids.size == 0:
+        raise ValueError("no problems: every record is empty")
+    for name in names[1:]:
+        if not np.array_equal(np.asarray(runs[name]["problem_id"]), ids):
+            raise ValueError(f"{name!r} is not on the same problems as {names[0]!r}")
+    return int(ids.size)
+
+
+def _finite(t: np.ndarray, name: str) -> np.ndarray:
+    if not np.all(np.isfinite(t)) or np.any(t < 0):
+        raise ValueError(f"{name}: times must be finite and non-negative")
+    return t
+
+
+def first_solution_rows(
+    pipeline: dict,
+    rrtconnect: dict,
+    *,
+    method: str = "pipeline_rrtconnect",
+    level: float = DEFAULT_LEVEL,
+    n_resamples: int = 2000,
+    seed: int = 0,
+) -> list[dict]:
+    """(a) The pipeline with an RRTConnect fallback against RRTConnect alone.
+
+    Parameters
+    ----------
+    pipeline : dict of (n,) arrays
+        ``run_online(..., fallback="rrtconnect")``: ``problem_id``, ``total_s``,
+        ``success``, ``fallback_ran``.
+    rrtconnect : dict of (n,) arrays
+        ``run_planner_baseline(..., "rrtconnect")`` on the same problems: ``problem_id``,
+        ``total_s``, ``success``.
+    method : str
+        The pipeline's name in the rows.
+    level, n_resamples, seed
+        As in :func:`paired_bootstrap`.
+
+    Returns
+    -------
+    list of dict
+        Rows of :data:`COLUMNS`, ``comparison`` = ``"first_solution"``: over all problems
+        (each method pays its own give-up time, RRTConnect's cap, on a problem it cannot
+        solve) and over those both solved (``problems`` = ``"all"``, ``"both_solved"``).
+    """
+    _check_same({method: pipeline, "rrtconnect": rrtconnect})
+    t_p = _finite(_times(pipeline, "total_s", method), method)
+    t_r = _finite(_times(rrtconnect, "total_s", "rrtconnect"), "rrtconnect")
+    ok_p = np.asarray(pipeline["success"], dtype=bool)
+    ok_r = np.asarray(rrtconnect["success"], dtype=bool)
+    fb = np.asarray(pipeline["fallback_ran"], dtype=bool)
+    boot = {"level": level, "n_resamples": n_resamples, "seed": seed}
+    rows = []
+    for label, keep in (("all", np.ones_like(ok_p)), ("both_solved", ok_p & ok_r)):
+        rows.append(
+            _row(
+                comparison="first_solution",
+                problems=label,
+                method=method,
+                reference="rrtconnect",
+                **_speedup_cols(t_p[keep], t_r[keep], **boot),
+                method_success_rate=float(ok_p[keep].mean()) if keep.any() else math.nan,
+                reference_success_rate=float(ok_r[keep].mean()) if keep.any() else math.nan,
+                fallback_rate=float(fb[keep].mean()) if keep.any() else math.nan,
+            )
+        )
+    return rows
+
+
+def equal_length_rows(
+    pipeline: dict,
+    cost_runs: dict[str, dict],
+    *,
+    method: str = "pipeline",
+    unreached: str = "cap",
+    time_key: str = "total_s",
+    level: float = DEFAULT_LEVEL,
+    n_resamples: int = 2000,
+    seed: int = 0,
+) -> list[dict]:
+    """(b) Per problem, a planner's time to a path as short as the pipeline's simplified one.
+
+    Parameters
+    ----------
+    pipeline : dict of (n,) arrays
+        ``run_online(..., simplify=True)``: ``problem_id``, ``total_s``, ``simplify_s``,
+        ``path_length_simplified`` (NaN without a path), ``adapt_certified``,
+        ``fallback_ran``.
+    cost_runs : dict
+        Planner name -> ``run_cost_threshold`` on the same problems with
+        ``thresholds = pipeline["path_length_simplified"]``: ``problem_id``,
+        ``threshold``, ``ran``, ``reached``, ``total_s`` and ``solve_s``.
+    method : str
+        The pipeline's name in the rows.
+    unreached : {"cap", "exclude"}
+        A problem whose threshold was not reached: counted with the time the planner spent
+        (about its cap; the speedup is then a lower bound) or left out.
+    time_key : {"total_s", "solve_s"}
+        The planner's time: the whole call (set-up, solve, simplification, verification;
+        as the baselines) or only OMPL's solve.
+    level, n_resamples, seed
+        As in :func:`paired_bootstrap`.
+
+    Returns
+    -------
+    list of dict
+        Rows of :data:`COLUMNS`, ``comparison`` = ``"equal_length"``, one per planner and
+        problem set: ``"with_target"`` (the pipeline returned a path) and ``"adapted"``
+        (its path was the adapted primitive, no fallback); ``reference_success_rate`` is
+        the fraction of the set where the threshold was reached, ``n_not_reached`` counts the
+        set's unreached problems (before any exclusion), ``n_no_target`` the problems
+        without a pipeline path, ``lower_bound`` is True when unreached problems were
+        counted at the cap.
+
+    Raises
+    ------
+    ValueError
+        For an unknown rule or time key, records of different problems, or thresholds
+        that are not the pipeline's simplified lengths.
+    """
+    if unreached not in UNREACHED_RULES:
+        raise ValueError(f"unreached must be one of {UNREACHED_RULES}, got {unreached!r}")
+    if time_key not in ("total_s", "solve_s"):
+        raise ValueError(f"time_key must be 'total_s' or 'solve_s', got {time_key!r}")
+    if "path_length_simplified" not in pipeline:
+        raise ValueError("the pipeline needs path_length_simplified: run_online(simplify=True)")
+    _check_same({method: pipeline, **cost_runs})
+    target = np.asarray(pipeline["path_length_simplified"], dtype=np.float64)
+    has = ~np.isnan(target)
+    t_pipe = _times(pipeline, "total_s", method) + _times(pipeline, "simplify_s", method)
+    _finite(t_pipe[has], method)
+    adapted = np.asarray(pipeline["adapt_certified"], dtype=bool) & has
+    fb = np.asarray(pipeline["fallback_ran"], dtype=bool)
+    boot = {"level": level, "n_resamples": n_resamples, "seed": seed}
+    rows = []
+    for name, run in cost_runs.items():
+        c = np.asarray(run["threshold"], dtype=np.float64)
+        if not np.allclose(c, target, rtol=1e-12, atol=0.0, equal_nan=True):
+            raise ValueError(f"{name}: thresholds are not the pipeline's simplified lengths")
+        reached = np.asarray(run["reached"], dtype=bool)
+        t_plan = _times(run, time_key, name)
+        _finite(t_plan[has], name)
+        for label, keep in (("with_target", has), ("adapted", adapted)):
+            n_not = int((keep & ~reached).sum())
+            use = keep & reached if unreached == "exclude" else keep
+            rows.append(
+                _row(
+                    comparison="equal_length",
+                    problems=label,
+                    method=method,
+                    reference=name,
+                    **_speedup_cols(t_pipe[use], t_plan[use], **boot),
+                    method_success_rate=1.0 if use.any() else math.nan,
+                    reference_success_rate=float(reached[keep].mean()) if keep.any() else math.nan,
+                    n_not_reached=n_not,
+                    n_no_target=int((~has).sum()),
+                    unreached_rule=unreached,
+                    lower_bound=bool(unreached == "cap" and n_not > 0),
+                    fallback_rate=float(fb[use].mean()) if use.any() else math.nan,
+                )
+            )
+    return rows
+
+
+def formula_rows(
+    pipeline: dict,
+    prmstar: dict,
+    *,
+    method: str = "pipeline",
+    nominal_adapt_s: float = 0.1,
+    nominal_plan_s: float = 1.0,
+    level: float = DEFAULT_LEVEL,
+    n_resamples: int = 2000,
+    seed: int = 0,
+) -> list[dict]:
+    """(c) The paper's formula with nominal and with measured times, and the measured ratio.
+
+    Parameters
+    ----------
+    pipeline : dict of (n,) arrays
+        ``run_online`` with the PRM* fallback (the paper's): ``problem_id``, ``select_s``,
+        ``adapt_s``, ``fallback_ran``, ``total_s``, ``success``.
+    prmstar : dict of (n,) arrays
+        ``run_planner_baseline(..., "prmstar")`` on the same problems.
+    method : str
+        The pipeline's name in the rows.
+    nominal_adapt_s, nominal_plan_s : float
+        The paper's nominal times (0.1 s, 1 s).
+    level, n_resamples, seed
+        As in :func:`paired_bootstrap` (f and the measured means are resampled together).
+
+    Returns
+    -------
+    list of dict
+        Rows of :data:`COLUMNS`, ``problems`` = ``"all"``: ``comparison`` =
+        ``"formula_nominal"`` (``(1 - f) t_a + f t_p`` with the nominal times, against
+        ``t_p``), ``"formula_measured"`` (``t_sel+adapt + f t_PRM*`` with the measured mean
+        times, against ``t_PRM*``; :func:`~primsel.motion.speedup.speedup_rows`) and
+        ``"measured"`` (mean PRM* time over the pipeline's mean time); ``fallback_rate`` is
+        f.
+    """
+    _check_same({method: pipeline, "prmstar": prmstar})
+    t_adapt = _finite(
+        _times(pipeline, "select_s", method) + _times(pipeline, "adapt_s", method), method
+    )
+    f = np.asarray(pipeline["fallback_ran"], dtype=np.float64)
+    t_pipe = _finite(_times(pipeline, "total_s", method), method)
+    t_prm = _finite(_times(prmstar, "total_s", "prmstar"), "prmstar")
+    boot = {"level": level, "n_resamples": n_resamples, "seed": seed}
+
+    def formula(ff, ta, tp) -> dict:
+        (row,) = speedup_rows(
+            [method],
+            {method: float(ff.mean())},
+            {method: float(ta.mean())},
+            float(tp.mean()),
+            nominal_adapt_s,
+            nominal_plan_s,
+        )
+        return row
+
+    point = formula(f, t_adapt, t_prm)
+    common = {
+        "problems": "all",
+        "method": method,
+        "n_problems": int(f.size),
+        "method_success_rate": float(np.mean(pipeline["success"])),
+        "reference_success_rate": float(np.mean(prmstar["success"])),
+        "fallback_rate": float(f.mean()),
+    }
+    rows = []
+    for kind, key, t_method, t_ref in (
+        ("formula_nominal", "speedup_nominal", "expected_s_nominal", None),
+        ("formula_measured", "speedup_measured", "expected_s_measured", "plan_s_measured"),
+    ):
+        lo, hi = paired_bootstrap([f, t_adapt, t_prm], lambda *a, key=key: formula(*a)[key], **boot)
+        rows.append(
+            _row(
+                comparison=kind,
+                reference="prmstar" if t_ref else "nominal plan",
+                method_mean_s=point[t_method],
+                reference_mean_s=point[t_ref] if t_ref else float(nominal_plan_s),
+                speedup=point[key],
+                speedup_lo=lo,
+                speedup_hi=hi,
+                **common,
+            )
+        )
+    rows.append(
+        _row(
+            comparison="measured",
+            reference="prmstar",
+            **{**common, **_speedup_cols(t_pipe, t_prm, **boot)},
+        )
+    )
+    return rows
+
+
+__all__ = [
+    "COLUMNS",
+    "DEFAULT_LEVEL",
+    "UNREACHED_RULES",
+    "equal_length_rows",
+    "first_solution_rows",
+    "formula_rows",
+    "paired_bootstrap",
+    "ratio_of_means",
+]
