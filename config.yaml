@@ -276,3 +276,11 @@ difficulty:
     n_problems: 40
     rrtconnect_cap_s: 5.0   # RRTConnect to its first solution, capped
     prmstar_time_s: 1.0     # PRM*'s solve rate within the paper's 1 s
+  online:                   # on the first n_problems test problems: the best learned metric,
+                            # the best cost predictor and the full scan, each select -> adapt
+                            # once -> fallback (PRM* for plan_time_s; RRTConnect capped), and
+                            # the planners from scratch (docs/difficulty.md)
+    n_problems: 40
+    plan_time_s: 1.0
+    rrtconnect_cap_s: 5.0
+    cost_cap_s: 5.0         # PRM* run to the learned pipeline's path length, at most this long

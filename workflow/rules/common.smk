@@ -375,6 +375,6 @@ def level_fitted_files(name):
 def difficulty_targets():
     return [
         "results/difficulty/table.csv",
-        "results/difficulty/planners.csv",
+        "results/difficulty/summary.md",
         "results/difficulty/difficulty.png",
     ]

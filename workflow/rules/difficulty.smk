@@ -210,11 +210,31 @@ rule difficulty_table:
         ),
         planners=expand(f"{DIFF_DIR}/planners.json", level=DIFF_LEVELS, seed=DIFF_SEED),
         costs=expand(f"{DIFF_DIR}/costs_timing.json", level=DIFF_LEVELS, seed=DIFF_SEED),
-        code=pkg("extensions.difficulty", "report.plots"),
+        methods=expand(
+            f"{DIFF_DIR}/online_methods.csv", level=DIFF_LEVELS, seed=DIFF_SEED
+        ),
+        speedups=expand(
+            f"{DIFF_DIR}/online_speedups.csv", level=DIFF_LEVELS, seed=DIFF_SEED
+        ),
+        roles=expand(f"{DIFF_DIR}/online_roles.json", level=DIFF_LEVELS, seed=DIFF_SEED),
+        code=pkg(
+            "extensions.difficulty",
+            "extensions.difficulty_online",
+            "report.difficulty",
+            "report.plots",
+        ),
     output:
         csv="results/difficulty/table.csv",
+        losses="results/difficulty/losses.csv",
         planners="results/difficulty/planners.csv",
-        png="results/difficulty/difficulty.png",
+        speedups="results/difficulty/speedups.csv",
+        crossovers="results/difficulty/crossovers.csv",
+        md="results/difficulty/summary.md",
+        png=report(
+            "results/difficulty/difficulty.png",
+            caption="../report/difficulty.rst",
+            category="Difficulty study",
+        ),
         pdf="results/difficulty/difficulty.pdf",
     log:
         "results/logs/difficulty/table.log",
@@ -233,3 +253,47 @@ rule difficulty_table:
 rule difficulty:
     input:
         difficulty_targets(),
+
+
+rule difficulty_online:
+    input:
+        data=f"{DIFF_DIR}/data.npz",
+        baselines=f"{DIFF_DIR}/table3_baselines.csv",
+        models=level_fitted_files("model.npz"),
+        code=learner_code(
+            *FITTED,
+            extra=(
+                "extensions.difficulty_online",
+                "extensions.online.study",
+                "extensions.collision_count",
+                *MOTION_CODE,
+            ),
+        ),
+    output:
+        runs=f"{DIFF_DIR}/online.npz",
+        methods=f"{DIFF_DIR}/online_methods.csv",
+        speedups=f"{DIFF_DIR}/online_speedups.csv",
+        roles=f"{DIFF_DIR}/online_roles.json",
+    log:
+        f"{DIFF_LOG}/online.log",
+    benchmark:
+        f"{DIFF_BENCH}/online.tsv"
+    priority: 10
+    conda:
+        ENV_FILE
+    threads: 1
+    params:
+        domain=level_robot,
+        seed=lambda wc: int(wc.seed),
+        learners=config["learners"],
+        fitted=FITTED,
+        fullscan=MOTION["baselines"].get("fullscan", {}),
+        online=DIFF.get("online", {}),
+        adapt={
+            k: v for k, v in MOTION["adapt"].items() if k not in ("shards", "n_trials")
+        },
+        level=INTERVALS["level"],
+        n_resamples=INTERVALS["n_resamples"],
+        interval_seed=INTERVALS["seed"],
+    script:
+        "../scripts/difficulty_online.py"

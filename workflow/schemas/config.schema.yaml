@@ -153,7 +153,7 @@ properties:
   difficulty:
     type: object
     additionalProperties: false
-    required: [levels, pools, n_trials, planner_stats]
+    required: [levels, pools, n_trials, planner_stats, online]
     description: "the difficulty study (not from the paper): snakemake difficulty"
     properties:
       levels:
@@ -189,6 +189,15 @@ properties:
           n_problems: {$ref: "#/$defs/positive_int"}
           rrtconnect_cap_s: {type: number, exclusiveMinimum: 0}
           prmstar_time_s: {type: number, exclusiveMinimum: 0}
+      online:
+        type: object
+        additionalProperties: false
+        required: [n_problems, plan_time_s, rrtconnect_cap_s, cost_cap_s]
+        properties:
+          n_problems: {$ref: "#/$defs/positive_int"}
+          plan_time_s: {type: number, exclusiveMinimum: 0}
+          rrtconnect_cap_s: {type: number, exclusiveMinimum: 0}
+          cost_cap_s: {type: number, exclusiveMinimum: 0}
   motion:
     type: object
     additionalProperties: false
@@ -217,7 +226,7 @@ properties:
       arm:
         type: object
         additionalProperties: false
-        description: "either n_links (the n-link rule of primsel.motion.arm.Arm.with_links) or link_lengths, start and goal (one number per link each); the adaptation kernel supports 4 links"
+        description: "either n_links (the n-link rule of primsel.motion.arm.Arm.with_links) or link_lengths, start and goal (one number per link each)"
         oneOf:
           - required: [n_links]
             not: {anyOf: [{required: [link_lengths]}, {required: [start]}, {required: [goal]}]}

@@ -1,23 +1,37 @@
-"""The difficulty study's tables and figure: every level's selectors and planners."""
+"""The difficulty study's tables, figure and summary: every level's methods and selectors."""
 
 import pandas as pd
 
 from primsel.extensions.difficulty import level_rows, planner_level_row
-from primsel.io import read_json, write_csv
+from primsel.extensions.difficulty_online import crossovers
+from primsel.io import read_json, write_csv, write_text
+from primsel.report.difficulty import difficulty_markdown
 from primsel.report.plots import plot_difficulty
 from primsel.runtime import limit_threads, setup_logging
 
 log = setup_logging(snakemake.log[0])
 limit_threads(snakemake.threads)
 
-p = snakemake.params
-inp = snakemake.input
+p, inp = snakemake.params, snakemake.input
 losses, planners = [], []
-for level, base, plan, costs in zip(p.levels, inp.baselines, inp.planners, inp.costs, strict=True):
+files = zip(p.levels, inp.baselines, inp.planners, inp.costs, strict=True)
+for level, base, plan, costs in files:
     losses += level_rows(level, p.levels[level], pd.read_csv(base))
     planners.append(planner_level_row(level, read_json(plan), read_json(costs)))
 losses, planners = pd.DataFrame(losses), pd.DataFrame(planners)
-write_csv(snakemake.output.csv, losses)
-write_csv(snakemake.output.planners, planners)  # wall times: measurements
-plot_difficulty(losses, planners, p.level, snakemake.output.png, snakemake.output.pdf)
-log.info("\n%s\n%s", losses.to_string(), planners.to_string())
+methods = pd.concat([pd.read_csv(f) for f in inp.methods], ignore_index=True)
+speedups = pd.concat([pd.read_csv(f) for f in inp.speedups], ignore_index=True)
+roles = {level: read_json(f) for level, f in zip(p.levels, inp.roles, strict=True)}
+cross = crossovers(speedups, roles)
+# table.csv, losses.csv and the crossovers are the run's numbers; times are measurements
+for out, df in (
+    (snakemake.output.csv, methods),
+    (snakemake.output.losses, losses),
+    (snakemake.output.planners, planners),
+    (snakemake.output.speedups, speedups),
+    (snakemake.output.crossovers, cross),
+):
+    write_csv(out, df)
+write_text(snakemake.output.md, difficulty_markdown(methods, cross, planners, p.level))
+plot_difficulty(methods, losses, p.level, snakemake.output.png, snakemake.output.pdf)
+log.info("\n%s\n%s", methods.to_string(), cross.to_string())

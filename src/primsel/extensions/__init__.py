@@ -5,6 +5,11 @@ Modules
 collision_count  Lightning-style retrieval and the full collision scan (docs/baselines.md)
 retrieval        top-k retrieval with fallback, selection-time models (library scaling)
 adaptation_sweep the data of the motion sweeps of adaptation settings
-online           the measured select -> adapt -> plan pipeline: run loops, statistics
-                 (docs/online.md; its Markdown and figure: primsel.report.online)
+online           the measured select -> adapt -> plan pipeline: run loops, planners,
+                 statistics (docs/online.md; its Markdown and figure: primsel.report.online)
+fair_speedup     speedups that do not hold by construction: first solution against first
+                 solution, equal path length, the paper's formula; with intervals
+difficulty       the difficulty study: planners per level, the combined rows
+difficulty_online  its online comparison of pipelines and planners per level, crossovers
+                 (docs/difficulty.md; its Markdown: primsel.report.difficulty)
 """

@@ -262,56 +262,73 @@ def plot_library_scaling(losses: pd.DataFrame, times: pd.DataFrame, png, pdf=Non
     save_figure(fig, png, pdf)
 
 
-def plot_difficulty(losses: pd.DataFrame, planners: pd.DataFrame, level: float, png, pdf=None):
-    """The difficulty study: selectors' test loss and planning time per level.
+def plot_difficulty(methods: pd.DataFrame, losses: pd.DataFrame, level: float, png, pdf=None):
+    """The difficulty study: mean time per problem per level, and the selectors' losses.
 
     Parameters
     ----------
+    methods : pandas.DataFrame
+        ``results/difficulty/table.csv``: level, method, role, fallback, success, mean_s,
+        mean_s_lo, mean_s_hi.
     losses : pandas.DataFrame
-        ``results/difficulty/table.csv``: level, method, test_loss, test_loss_lo,
+        ``results/difficulty/losses.csv``: level, method, test_loss, test_loss_lo,
         test_loss_hi.
-    planners : pandas.DataFrame
-        ``results/difficulty/planners.csv``: level, rrtconnect_mean_s, rrtconnect_median_s,
-        rrtconnect_p90_s, adapt_attempt_s, prmstar_solve_rate.
     level : float
-        Coverage of the loss intervals (for the axis label).
+        Coverage of the intervals (for the axis labels).
     png, pdf : path-like
         Output files.
     """
-    levels = list(dict.fromkeys(losses["level"]))
+    levels = list(dict.fromkeys(methods["level"]))
     x = np.arange(len(levels))
-    fig, (ax_loss, ax_time) = plt.subplots(1, 2, figsize=(11.0, 4.2))
+    fig, (ax_time, ax_loss) = plt.subplots(1, 2, figsize=(12.0, 4.6))
+    lines = [
+        ("RRTConnect from scratch", methods["method"] == "rrtconnect"),
+        ("PRM* to the learned pipeline's length", methods["method"] == "prmstar_equal_length"),
+    ]
+    for role, label in (
+        ("fullscan", "full scan"),
+        ("metric", "best learned metric"),
+        ("predictor", "best cost predictor"),
+    ):
+        pick = (methods["role"] == role) & (methods["fallback"] == "rrtconnect")
+        lines.append((f"{label} + adapt + RRTConnect", pick))
+    for i, (label, pick) in enumerate(lines):
+        sub = methods[pick].set_index("level").reindex(levels)
+        mean = sub["mean_s"].to_numpy(dtype=float)
+        yerr = [mean - sub["mean_s_lo"].to_numpy(), sub["mean_s_hi"].to_numpy() - mean]
+        color = plt.get_cmap("tab10")(i)
+        ax_time.errorbar(x, mean, yerr=yerr, marker="o", capsize=3, label=label, color=color)
+        for xi, yi, ok in zip(x, mean, sub["success"], strict=True):
+            if yi == yi:
+                ax_time.annotate(
+                    f"{ok:.0%}",
+                    (xi, yi),
+                    fontsize=6,
+                    color=color,
+                    xytext=(4, 2),
+                    textcoords="offset points",
+                )
+    ax_time.set_yscale("log")
+    ax_time.set_xticks(x, levels)
+    ax_time.set_ylabel(f"mean wall time per problem, s ({100 * level:g} % interval)")
+    ax_time.set_title("Time per problem (labels: success rate)")
+    ax_time.legend(fontsize=7)
     for i, method in enumerate(dict.fromkeys(losses["method"])):
         sub = losses[losses["method"] == method].set_index("level").reindex(levels)
         mean = sub["test_loss"].to_numpy(dtype=float)
         yerr = [mean - sub["test_loss_lo"].to_numpy(), sub["test_loss_hi"].to_numpy() - mean]
         ax_loss.errorbar(
-            x + 0.02 * (i - 6),
+            x + 0.015 * (i - 7),
             mean,
             yerr=yerr,
-            marker="o",
+            marker=".",
             capsize=2,
             label=method_label(method, " *"),
             color=plt.get_cmap("tab20")(i % 20),
         )
     ax_loss.set_xticks(x, levels)
     ax_loss.set_ylabel(f"test loss ({100 * level:g} % interval)")
-    ax_loss.set_title("Selection: adaptation loss per level")
+    ax_loss.set_title("Selection: adaptation loss")
     ax_loss.legend(fontsize=6, ncol=2)
-    p = planners.set_index("level").reindex(levels)
-    for col, label, style in (
-        ("rrtconnect_mean_s", "RRTConnect mean", "o-"),
-        ("rrtconnect_median_s", "RRTConnect median", "s--"),
-        ("rrtconnect_p90_s", "RRTConnect 90th percentile", "^:"),
-        ("adapt_attempt_s", "one adaptation attempt", "d-"),
-    ):
-        ax_time.plot(x, p[col].to_numpy(dtype=float), style, label=label)
-    for xi, rate in zip(x, p["prmstar_solve_rate"], strict=True):
-        ax_time.annotate(f"PRM* 1 s: {rate:.0%}", (xi, 1.0), fontsize=7, ha="center")
-    ax_time.set_yscale("log")
-    ax_time.set_xticks(x, levels)
-    ax_time.set_ylabel("seconds per problem")
-    ax_time.set_title("Planning from scratch vs one adaptation")
-    ax_time.legend(fontsize=7)
     fig.tight_layout()
     save_figure(fig, png, pdf)

@@ -1,0 +1,378 @@
+"""The difficulty study's online comparison per level (not from the paper).
+
+On a level's first test problems, three selectors run the pipeline select -> adapt once ->
+plan on failure, each with both fallbacks (PRM* for the paper's 1 s, RRTConnect to its first
+solution): the best learned metric of the level (the paper's learners less random and
+Euclidean, by test loss), the best cost predictor, and the full scan. Beside them the
+planners from scratch on the same problems: RRTConnect, PRM* for 1 s, and PRM* run until it
+has a path as short as the best learned metric's pipeline (PRM* fallback) delivered
+(:func:`primsel.extensions.online.planners.run_cost_threshold`).
+
+The selectors are chosen by the level's test loss and measured on its first test problems,
+a subset of the problems they were chosen on: the choice favours them slightly, which
+works against the question the study asks (whether a learned choice beats planning).
+
+:func:`method_rows` gives each method's success rate and time per problem with a paired
+bootstrap interval of the mean; :func:`speedup_rows` the fair speedups of
+:mod:`primsel.extensions.fair_speedup` and each pipeline against the full scan's;
+:func:`crossovers` per level whether learned selection beats RRTConnect and the full scan.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+
+from primsel.extensions.fair_speedup import (
+    equal_length_rows,
+    first_solution_rows,
+    formula_rows,
+    paired_bootstrap,
+    ratio_of_means,
+)
+from primsel.extensions.online.pipeline import run_online
+from primsel.extensions.online.planners import run_cost_threshold, run_planner_baseline
+from primsel.selection.registry import COST_PREDICTORS
+
+#: Paper learners that learn nothing: not candidates for "the best learned metric".
+NOT_LEARNED = ("random", "euclidean")
+
+#: The selector roles of the comparison, in table order.
+ROLES = ("metric", "predictor", "fullscan")
+
+#: The two fallbacks of every pipeline.
+FALLBACKS = ("prmstar", "rrtconnect")
+
+
+def best_selectors(baselines: pd.DataFrame, learners: Sequence[str]) -> dict[str, str]:
+    """The level's best learned metric and best cost predictor by test loss, and the scan.
+
+    Parameters
+    ----------
+    baselines : pandas.DataFrame
+        The level's ``table3_baselines.csv`` (``method``, ``test_loss``).
+    learners : sequence of str
+        The paper's learners that were fitted (``config["learners"]``).
+
+    Returns
+    -------
+    dict
+        ``metric``, ``predictor`` and ``fullscan`` -> selector name (ties: table order).
+
+    Raises
+    ------
+    ValueError
+        If the table has no learned metric, no cost predictor or no full scan.
+    """
+    loss = dict(zip(baselines["method"], baselines["test_loss"], strict=True))
+    metrics = [m for m in learners if m in loss and m not in NOT_LEARNED]
+    predictors = [m for m in COST_PREDICTORS if m in loss]
+    if not metrics or not predictors or "fullscan" not in loss:
+        raise ValueError(
+            "the level's table needs a learned metric, a cost predictor and the full scan; "
+            f"it has {sorted(loss)}"
+        )
+    return {
+        "metric": min(metrics, key=lambda m: loss[m]),
+        "predictor": min(predictors, key=lambda m: loss[m]),
+        "fullscan": "fullscan",
+    }
+
+
+def run_level(
+    selectors: Mapping[str, object],
+    problems: Sequence,
+    X: np.ndarray,
+    paths: Sequence,
+    domain,
+    *,
+    seed: int,
+    adapt_params,
+    plan_time_s: float,
+    rrtconnect_cap_s: float,
+    cost_cap_s: float,
+    metric: str,
+    progress=None,
+) -> dict[str, dict]:
+    """Every pipeline and planner of a level on the same problems.
+
+    Parameters
+    ----------
+    selectors : mapping
+        Selector name -> fitted selector (or a collision-count selector), e.g. the three
+        of :func:`best_selectors`.
+    problems : sequence
+        The problems (ids 0..n-1 key the random numbers and planner seeds).
+    X : (n, d) array
+        Their features.
+    paths : sequence of arrays
+        The level's library paths.
+    domain : MotionDomain
+        The level's robot.
+    seed : int
+        The study's seed.
+    adapt_params : object
+        The adaptation's settings (``domain.adapt_params``).
+    plan_time_s : float
+        PRM*'s time, as fallback and from scratch.
+    rrtconnect_cap_s : float
+        RRTConnect's cap, as fallback and from scratch.
+    cost_cap_s : float
+        The cap of PRM* run to the best learned metric's path length.
+    metric : str
+        The best learned metric's name (its PRM*-fallback pipeline sets the lengths).
+    progress : callable, optional
+        ``progress(name)`` before each run.
+
+    Returns
+    -------
+    dict
+        Run name -> per-problem arrays: ``{selector}+{fallback}`` (:func:`run_online`
+        with ``simplify=True``), ``rrtconnect`` and ``prmstar``
+        (:func:`run_planner_baseline`), ``prmstar_equal_length``
+        (:func:`run_cost_threshold`).
+    """
+    ids = np.arange(len(problems))
+    runs = {}
+    for name, selector in selectors.items():
+        for fallback in FALLBACKS:
+            if progress is not None:
+                progress(f"{name}+{fallback}")
+            runs[f"{name}+{fallback}"] = run_online(
+                selector,
+                problems,
+                ids,
+                X,
+                paths,
+                domain,
+                adapt_params=adapt_params,
+                plan_time_s=plan_time_s if fallback == "prmstar" else rrtconnect_cap_s,
+                seed=seed,
+                fallback=fallback,
+                simplify=True,
+            )
+    for planner, limit in (("rrtconnect", rrtconnect_cap_s), ("prmstar", plan_time_s)):
+        if progress is not None:
+            progress(planner)
+        runs[planner] = run_planner_baseline(
+            problems, domain, planner, limit, seed, problem_ids=ids
+        )
+    if progress is not None:
+        progress("prmstar_equal_length")
+    runs["prmstar_equal_length"] = run_cost_threshold(
+        problems,
+        runs[f"{metric}+prmstar"]["path_length_simplified"],
+        domain,
+        "prmstar",
+        cost_cap_s,
+        seed,
+        problem_ids=ids,
+    )
+    return runs
+
+
+def _mean_interval(t: np.ndarray, level: float, n_resamples: int, seed: int):
+    lo, hi = paired_bootstrap(
+        [t], lambda a: float(a.mean()), level=level, n_resamples=n_resamples, seed=seed
+    )
+    return float(t.mean()) if t.size else math.nan, lo, hi
+
+
+def method_rows(
+    level_name: str,
+    runs: Mapping[str, dict],
+    roles: Mapping[str, str],
+    losses: Mapping[str, float],
+    *,
+    level: float = 0.9,
+    n_resamples: int = 2000,
+    seed: int = 0,
+) -> list[dict]:
+    """One row per method of a level: success, time per problem and its interval, loss.
+
+    Parameters
+    ----------
+    level_name : str
+        The level.
+    runs : mapping
+        :func:`run_level`'s runs.
+    roles : mapping
+        :func:`best_selectors`' roles.
+    losses : mapping
+        Selector name -> its test loss on the level.
+    level, n_resamples, seed
+        The bootstrap over problems of the mean time.
+
+    Returns
+    -------
+    list of dict
+        ``level``, ``method`` (run name), ``role`` (metric, predictor, fullscan, planner),
+        ``selector``, ``fallback``, ``n_problems``, ``success``, ``fallback_rate``,
+        ``mean_s``, ``mean_s_lo``, ``mean_s_hi``, ``median_s`` and ``test_loss`` (NaN for
+        a planner). A planner run to an equal length counts its time to that length
+        (or to its cap) and succeeds where it reached it; a problem without a target is
+        left out.
+    """
+    by_name = {name: role for role, name in roles.items()}
+    rows = []
+    for name, run in runs.items():
+        selector, _, fallback = name.partition("+")
+        t = np.asarray(run["total_s"], dtype=float)
+        ok = np.asarray(run["success"], dtype=bool)
+        if name == "prmstar_equal_length":
+            keep = np.asarray(run["ran"], dtype=bool)
+            t, ok = t[keep], np.asarray(run["reached"], dtype=bool)[keep]
+        mean, lo, hi = _mean_interval(t, level, n_resamples, seed)
+        rows.append(
+            {
+                "level": level_name,
+                "method": name,
+                "role": by_name.get(selector, "planner") if fallback else "planner",
+                "selector": selector if fallback else "",
+                "fallback": fallback,
+                "n_problems": int(t.size),
+                "success": float(ok.mean()) if ok.size else math.nan,
+                "fallback_rate": float(np.mean(run["fallback_ran"])) if fallback else math.nan,
+                "mean_s": mean,
+                "mean_s_lo": lo,
+                "mean_s_hi": hi,
+                "median_s": float(np.median(t)) if t.size else math.nan,
+                "test_loss": float(losses.get(selector, math.nan)) if fallback else math.nan,
+            }
+        )
+    return rows
+
+
+def speedup_rows(
+    level_name: str,
+    runs: Mapping[str, dict],
+    roles: Mapping[str, str],
+    *,
+    level: float = 0.9,
+    n_resamples: int = 2000,
+    seed: int = 0,
+) -> list[dict]:
+    """A level's fair speedups, and each pipeline against the full scan's.
+
+    Parameters
+    ----------
+    level_name : str
+        The level.
+    runs : mapping
+        :func:`run_level`'s runs.
+    roles : mapping
+        :func:`best_selectors`' roles.
+    level, n_resamples, seed
+        The paired bootstrap over problems.
+
+    Returns
+    -------
+    list of dict
+        :mod:`primsel.extensions.fair_speedup`'s rows with ``level``: (a) every pipeline
+        with the RRTConnect fallback against RRTConnect; (b) the best learned metric's
+        pipeline (PRM* fallback) against PRM* to its path length; (c) the paper's formula
+        for that pipeline; and ``comparison`` = ``"vs_fullscan"``: every pipeline against
+        the full scan's with the same fallback (speedup > 1: faster than the scan).
+    """
+    boot = {"level": level, "n_resamples": n_resamples, "seed": seed}
+    metric = roles["metric"]
+    out = []
+    for name in (roles[r] for r in ROLES):
+        out += first_solution_rows(
+            runs[f"{name}+rrtconnect"], runs["rrtconnect"], method=f"{name}+rrtconnect", **boot
+        )
+    out += equal_length_rows(
+        runs[f"{metric}+prmstar"],
+        {"prmstar": runs["prmstar_equal_length"]},
+        method=f"{metric}+prmstar",
+        **boot,
+    )
+    out += formula_rows(
+        runs[f"{metric}+prmstar"], runs["prmstar"], method=f"{metric}+prmstar", **boot
+    )
+    scan = roles["fullscan"]
+    for name in (roles["metric"], roles["predictor"]):
+        for fallback in FALLBACKS:
+            t_m = np.asarray(runs[f"{name}+{fallback}"]["total_s"], dtype=float)
+            t_s = np.asarray(runs[f"{scan}+{fallback}"]["total_s"], dtype=float)
+            lo, hi = paired_bootstrap([t_s, t_m], ratio_of_means, **boot)
+            out.append(
+                {
+                    "comparison": "vs_fullscan",
+                    "problems": "all",
+                    "method": f"{name}+{fallback}",
+                    "reference": f"{scan}+{fallback}",
+                    "n_problems": int(t_m.size),
+                    "method_mean_s": float(t_m.mean()),
+                    "reference_mean_s": float(t_s.mean()),
+                    "speedup": ratio_of_means(t_s, t_m),
+                    "speedup_lo": lo,
+                    "speedup_hi": hi,
+                }
+            )
+    return [{"level": level_name, **r} for r in out]
+
+
+def crossovers(speedups: pd.DataFrame, roles_by_level: Mapping[str, Mapping[str, str]]):
+    """Per level: does the best learned selection beat RRTConnect, and the full scan?
+
+    "Beats" means the whole interval of the speedup lies above 1 (RRTConnect fallback,
+    over all problems; against the scan, with the same fallback).
+
+    Parameters
+    ----------
+    speedups : pandas.DataFrame
+        Every level's :func:`speedup_rows`.
+    roles_by_level : mapping
+        Level -> :func:`best_selectors`' roles.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``level``, ``role``, ``selector``, ``vs_rrtconnect`` and ``vs_fullscan`` (speedup
+        with its interval, as numbers), ``beats_rrtconnect``, ``beats_fullscan``.
+    """
+    rows = []
+    for level_name, roles in roles_by_level.items():
+        s = speedups[speedups["level"] == level_name]
+        for role in ("metric", "predictor"):
+            name = roles[role]
+            a = s[
+                (s["comparison"] == "first_solution")
+                & (s["problems"] == "all")
+                & (s["method"] == f"{name}+rrtconnect")
+            ].iloc[0]
+            b = s[(s["comparison"] == "vs_fullscan") & (s["method"] == f"{name}+rrtconnect")].iloc[
+                0
+            ]
+            rows.append(
+                {
+                    "level": level_name,
+                    "role": role,
+                    "selector": name,
+                    "vs_rrtconnect": a["speedup"],
+                    "vs_rrtconnect_lo": a["speedup_lo"],
+                    "vs_rrtconnect_hi": a["speedup_hi"],
+                    "vs_fullscan": b["speedup"],
+                    "vs_fullscan_lo": b["speedup_lo"],
+                    "vs_fullscan_hi": b["speedup_hi"],
+                    "beats_rrtconnect": bool(a["speedup_lo"] > 1.0),
+                    "beats_fullscan": bool(b["speedup_lo"] > 1.0),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+__all__ = [
+    "FALLBACKS",
+    "NOT_LEARNED",
+    "ROLES",
+    "best_selectors",
+    "crossovers",
+    "method_rows",
+    "run_level",
+    "speedup_rows",
+]

@@ -1,0 +1,127 @@
+"""The difficulty study (`snakemake difficulty`): levels of n-link arms, apart from the default.
+
+A tiny study of two levels: the paper's 4-link arm and a 5-link arm among cluttered discs.
+"""
+
+import copy
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from workflow.utils import REPO, make_workdir, planned_jobs, run_snakemake, small_config
+
+pytestmark = pytest.mark.workflow
+
+TINY = yaml.safe_load((REPO / "tests" / "data" / "tiny_config.yaml").read_text())
+
+
+def load(path):
+    with np.load(path) as z:
+        return {k: z[k] for k in z.files}
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    cfg = small_config(copy.deepcopy(TINY))
+    cfg["predictors"] = ["constant", "cost_pairwise"]
+    cfg["learner_params"]["cost_pairwise"] = TINY["learner_params"]["cost_pairwise"]
+    pools, problems = cfg["motion"]["pools"], cfg["motion"]["problems"]
+    cfg["difficulty"] = {
+        "levels": {
+            # the main study's arm (by the n-link rule) and obstacles
+            "paper": {
+                "n_links": 4,
+                "min_obstacles": problems["min_obstacles"],
+                "max_obstacles": problems["max_obstacles"],
+            },
+            "links5": {"n_links": 5, "min_obstacles": 3, "max_obstacles": 6, "clutter": 0.5},
+        },
+        # the paper level plans the main study's candidates into a library of its size
+        "pools": {
+            "library": pools["library"],
+            "library_candidates": pools["library_candidates"],
+            "train": 6,
+            "test": 6,
+        },
+        "n_trials": 5,
+        "planner_stats": {"n_problems": 3, "rrtconnect_cap_s": 1.0, "prmstar_time_s": 0.1},
+        "online": {"n_problems": 3, "plan_time_s": 0.1, "rrtconnect_cap_s": 1.0, "cost_cap_s": 0.3},
+    }
+    work = make_workdir(tmp_path_factory.mktemp("difficulty"), cfg)
+    default_jobs = planned_jobs(work)
+    run_snakemake(work, "difficulty")
+    run_snakemake(work, "results/motion/seed0/library.npz")  # the main study's library
+    return work, cfg, default_jobs
+
+
+def test_the_default_target_builds_nothing_of_the_difficulty_study(study):
+    _, _, default_jobs = study
+    assert default_jobs and not [r for r, _ in default_jobs if r.startswith("difficulty")]
+
+
+def test_the_paper_level_is_the_main_study_array_for_array(study):
+    work, _, _ = study
+    res = work / "results"
+    main = load(res / "motion" / "seed0" / "problems.npz")
+    level = load(res / "difficulty" / "paper" / "seed0" / "problems.npz")
+    for split in ("library", "train", "test"):
+        n = level[f"{split}_X"].shape[0]
+        for key in ("X", "centres", "radii", "counts"):
+            np.testing.assert_array_equal(level[f"{split}_{key}"], main[f"{split}_{key}"][:n])
+    main_lib = load(res / "motion" / "seed0" / "library.npz")
+    level_lib = load(res / "difficulty" / "paper" / "seed0" / "library.npz")
+    for key in ("candidate_ids", "X", "path_points", "path_offsets"):
+        np.testing.assert_array_equal(level_lib[key], main_lib[key])
+
+
+def test_the_longer_arm_has_its_own_dimension_and_clutter(study):
+    work, cfg, _ = study
+    lib = load(work / "results" / "difficulty" / "links5" / "seed0" / "library.npz")
+    assert lib["path_points"].shape[1] == 5
+    assert lib["X"].shape[0] == cfg["difficulty"]["pools"]["library"]
+    data = load(work / "results" / "difficulty" / "links5" / "seed0" / "data.npz")
+    assert data["test_cost"].shape == (6, cfg["difficulty"]["pools"]["library"])
+    assert np.isfinite(data["test_cost"]).all()
+    # rates in steps of 1 / n_trials
+    steps = data["test_cost"] * cfg["difficulty"]["n_trials"]
+    np.testing.assert_allclose(steps, np.round(steps), atol=1e-12)
+
+
+def test_every_level_compares_the_pipelines_with_the_planners(study):
+    work, cfg, _ = study
+    table = pd.read_csv(work / "results" / "difficulty" / "table.csv")
+    assert list(dict.fromkeys(table["level"])) == ["paper", "links5"]
+    for _, sub in table.groupby("level"):
+        methods = set(sub["method"])
+        assert {"rrtconnect", "prmstar", "prmstar_equal_length"} <= methods
+        pipelines = sub[sub["fallback"].notna() & (sub["fallback"] != "")]
+        assert len(pipelines) == 6 and set(pipelines["fallback"]) == {"prmstar", "rrtconnect"}
+        assert set(pipelines["role"]) == {"metric", "predictor", "fullscan"}
+        assert (sub["mean_s_lo"] <= sub["mean_s"]).all() and (
+            sub["mean_s"] <= sub["mean_s_hi"]
+        ).all()
+        assert sub["success"].between(0.0, 1.0).all()
+    assert (work / "results" / "difficulty" / "difficulty.png").stat().st_size > 10_000
+
+
+def test_the_crossovers_follow_the_speedup_intervals(study):
+    work, _, _ = study
+    d = work / "results" / "difficulty"
+    speedups = pd.read_csv(d / "speedups.csv")
+    cross = pd.read_csv(d / "crossovers.csv")
+    summary = (d / "summary.md").read_text()
+    for r in cross.to_dict("records"):
+        row = speedups[
+            (speedups["level"] == r["level"])
+            & (speedups["comparison"] == "first_solution")
+            & (speedups["problems"] == "all")
+            & (speedups["method"] == f"{r['selector']}+rrtconnect")
+        ].iloc[0]
+        assert r["beats_rrtconnect"] == (row["speedup_lo"] > 1.0)
+        assert (
+            f"{row['speedup']:.2f}x [{row['speedup_lo']:.2f}, {row['speedup_hi']:.2f}]" in summary
+        )
+    if not cross["beats_rrtconnect"].any():
+        assert "At no level does the best learned metric beat RRTConnect" in summary

@@ -1,0 +1,54 @@
+"""A difficulty level's online comparison: pipelines with both fallbacks against planners."""
+
+import pandas as pd
+
+from primsel.extensions.difficulty_online import (
+    best_selectors,
+    method_rows,
+    run_level,
+    speedup_rows,
+)
+from primsel.extensions.online.study import study_inputs
+from primsel.io import load_npz, save_npz, write_csv, write_json
+from primsel.motion.domain import make_domain
+from primsel.runtime import limit_threads, setup_logging
+from primsel.selection import load_learner
+from primsel.selection.registry import make_selector
+
+log = setup_logging(snakemake.log[0])
+limit_threads(snakemake.threads)
+
+p, level = snakemake.params, snakemake.wildcards.level
+domain = make_domain(p.domain)
+data = load_npz(snakemake.input.data)
+table = pd.read_csv(snakemake.input.baselines)
+roles = best_selectors(table, p.learners)
+models = dict(zip(p.fitted, snakemake.input.models, strict=True))
+selectors = {
+    name: make_selector(name, **p.fullscan) if role == "fullscan" else load_learner(models[name])
+    for role, name in roles.items()
+}
+n = p.online["n_problems"]
+inputs = study_inputs(data, n, domain)
+runs = run_level(
+    selectors,
+    inputs["problems"],
+    inputs["X"],
+    inputs["paths"],
+    domain,
+    seed=p.seed,
+    adapt_params=domain.adapt_params(p.adapt),
+    plan_time_s=p.online["plan_time_s"],
+    rrtconnect_cap_s=p.online["rrtconnect_cap_s"],
+    cost_cap_s=p.online["cost_cap_s"],
+    metric=roles["metric"],
+    progress=lambda name: log.info("%s: %s on %d problems", level, name, n),
+)
+boot = {"level": p.level, "n_resamples": p.n_resamples, "seed": p.interval_seed}
+losses = dict(zip(table["method"], table["test_loss"], strict=True))
+save_npz(
+    snakemake.output.runs, **{f"{r}/{k}": v for r, run in runs.items() for k, v in run.items()}
+)
+write_csv(snakemake.output.methods, pd.DataFrame(method_rows(level, runs, roles, losses, **boot)))
+write_csv(snakemake.output.speedups, pd.DataFrame(speedup_rows(level, runs, roles, **boot)))
+write_json(snakemake.output.roles, roles)
