@@ -270,7 +270,7 @@ difficulty:
     paper:   {n_links: 4,  min_obstacles: 1,  max_obstacles: 8,  clutter: 0.0}
     links7:  {n_links: 7,  min_obstacles: 4,  max_obstacles: 12, clutter: 0.0}
     links10: {n_links: 10, min_obstacles: 12, max_obstacles: 20, clutter: 0.5}
-  pools: {library: 100, library_candidates: 300, train: 200, test: 200}
+  pools: {library: 100, library_candidates: 240, train: 200, test: 200}
   n_trials: 20              # trials per pair (the main study: 100): rates in steps of 0.05
   planner_stats:            # measured per level on the first n_problems test problems
     n_problems: 40
