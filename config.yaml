@@ -272,10 +272,6 @@ difficulty:
     links10: {n_links: 10, min_obstacles: 12, max_obstacles: 20, clutter: 0.5}
   pools: {library: 100, library_candidates: 240, train: 200, test: 200}
   n_trials: 20              # trials per pair (the main study: 100): rates in steps of 0.05
-  planner_stats:            # measured per level on the first n_problems test problems
-    n_problems: 40
-    rrtconnect_cap_s: 5.0   # RRTConnect to its first solution, capped
-    prmstar_time_s: 1.0     # PRM*'s solve rate within the paper's 1 s
   online:                   # on the first n_problems test problems: the best learned metric,
                             # the best cost predictor and the full scan, each select -> adapt
                             # once -> fallback (PRM* for plan_time_s; RRTConnect capped), and

@@ -11,36 +11,23 @@ import pytest
 from primsel.extensions.difficulty import (
     level_rows,
     planner_level_row,
-    planner_runs,
+    planner_rows,
     planner_summary,
 )
-from primsel.motion.arm import Arm
-from primsel.motion.domain import as_domain
-from primsel.motion.problems import Problem, ProblemSampler
 
 
-def test_planner_runs_solve_a_free_and_a_blocked_problem_with_certified_paths():
-    arm = Arm.with_links(5)
-    domain = as_domain(arm)
-    free = Problem(np.zeros((0, 2)), np.zeros(0))
-    blocked = Problem(np.array([[0.0, 0.8]]), np.array([0.15]))  # on the straight sweep
-    rows = planner_runs([free, blocked], domain, 0, rrtconnect_cap_s=2.0, prmstar_time_s=0.2)
-    assert [r["problem_id"] for r in rows] == [0, 1]
-    for r in rows:
-        assert r["rrtconnect_solved"] and r["prmstar_solved"]
-        assert 0 < r["rrtconnect_s"] < 2.0
-    straight = float(np.linalg.norm(arm.goal_q - arm.start_q))
-    assert rows[0]["rrtconnect_length"] == pytest.approx(straight)
-    assert rows[1]["prmstar_length"] > straight  # the disc forces a detour
-
-
-def test_the_same_seed_plans_the_same_paths():
-    sampler = ProblemSampler(arm=Arm.with_links(7), min_obstacles=4, max_obstacles=6)
-    problems = sampler.sample_many(0, "test", range(2))
-    domain = as_domain(sampler.arm)
-    a = planner_runs(problems, domain, 3, rrtconnect_cap_s=2.0, prmstar_time_s=0.05)
-    b = planner_runs(problems, domain, 3, rrtconnect_cap_s=2.0, prmstar_time_s=0.05)
-    assert [r["rrtconnect_length"] for r in a] == [r["rrtconnect_length"] for r in b]
+def test_planner_rows_pair_the_two_planners_problem_by_problem():
+    rrt = {"problem_id": np.array([0, 1]), "total_s": np.array([0.002, 5.0]),
+           "success": np.array([True, False])}  # fmt: skip
+    prm = {"problem_id": np.array([0, 1]), "total_s": np.array([1.0, 1.0]),
+           "success": np.array([True, True])}  # fmt: skip
+    rows = planner_rows(rrt, prm)
+    assert rows == [
+        {"problem_id": 0, "rrtconnect_solved": True, "rrtconnect_s": 0.002, "prmstar_solved": True},
+        {"problem_id": 1, "rrtconnect_solved": False, "rrtconnect_s": 5.0, "prmstar_solved": True},
+    ]
+    with pytest.raises(ValueError, match="same problems"):
+        planner_rows(rrt, {**prm, "problem_id": np.array([0, 2])})
 
 
 def test_planner_summary_counts_an_unsolved_problem_at_its_cap():

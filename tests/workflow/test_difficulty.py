@@ -46,7 +46,6 @@ def study(tmp_path_factory):
             "test": 6,
         },
         "n_trials": 5,
-        "planner_stats": {"n_problems": 3, "rrtconnect_cap_s": 1.0, "prmstar_time_s": 0.1},
         "online": {"n_problems": 3, "plan_time_s": 0.1, "rrtconnect_cap_s": 1.0, "cost_cap_s": 0.3},
     }
     work = make_workdir(tmp_path_factory.mktemp("difficulty"), cfg)

@@ -1,7 +1,7 @@
 # Stage: the difficulty study (not from the paper), `snakemake --cores 2 difficulty`.
 # One folder per level, results/difficulty/{level}/seed{seed}/ (the study's first seed):
 # the motion study's rules on the level's arm and obstacles, with the level's pool sizes
-# and trials per pair; then the level's planner measurements and one combined table.
+# and trials per pair; then the level's online comparison and one combined table.
 # Nothing here is part of the default target.
 
 
@@ -176,33 +176,6 @@ use rule motion_baselines as difficulty_baselines with:
         domain=level_robot,
 
 
-rule difficulty_planners:
-    input:
-        problems=f"{DIFF_DIR}/problems.npz",
-        library=f"{DIFF_DIR}/library.npz",
-        code=pkg("extensions.difficulty", *MOTION_CODE),
-    output:
-        csv=f"{DIFF_DIR}/planners.csv",
-        summary=f"{DIFF_DIR}/planners.json",
-    log:
-        f"{DIFF_LOG}/planners.log",
-    benchmark:
-        f"{DIFF_BENCH}/planners.tsv"
-    priority: 10
-    conda:
-        ENV_FILE
-    threads: 1
-    params:
-        domain=level_robot,
-        seed=lambda wc: int(wc.seed),
-        stats=DIFF.get("planner_stats", {}),
-        adapt={
-            k: v for k, v in MOTION["adapt"].items() if k not in ("shards", "n_trials")
-        },
-    script:
-        "../scripts/difficulty_planners.py"
-
-
 rule difficulty_table:
     input:
         baselines=expand(
@@ -263,6 +236,7 @@ rule difficulty_online:
         code=learner_code(
             *FITTED,
             extra=(
+                "extensions.difficulty",
                 "extensions.difficulty_online",
                 "extensions.online.study",
                 "extensions.collision_count",
@@ -274,6 +248,7 @@ rule difficulty_online:
         methods=f"{DIFF_DIR}/online_methods.csv",
         speedups=f"{DIFF_DIR}/online_speedups.csv",
         roles=f"{DIFF_DIR}/online_roles.json",
+        planners=f"{DIFF_DIR}/planners.json",
     log:
         f"{DIFF_LOG}/online.log",
     benchmark:

@@ -153,7 +153,7 @@ properties:
   difficulty:
     type: object
     additionalProperties: false
-    required: [levels, pools, n_trials, planner_stats, online]
+    required: [levels, pools, n_trials, online]
     description: "the difficulty study (not from the paper): snakemake difficulty"
     properties:
       levels:
@@ -181,14 +181,6 @@ properties:
           train: {$ref: "#/$defs/positive_int"}
           test: {$ref: "#/$defs/positive_int"}
       n_trials: {$ref: "#/$defs/positive_int"}
-      planner_stats:
-        type: object
-        additionalProperties: false
-        required: [n_problems, rrtconnect_cap_s, prmstar_time_s]
-        properties:
-          n_problems: {$ref: "#/$defs/positive_int"}
-          rrtconnect_cap_s: {type: number, exclusiveMinimum: 0}
-          prmstar_time_s: {type: number, exclusiveMinimum: 0}
       online:
         type: object
         additionalProperties: false

@@ -2,6 +2,7 @@
 
 import pandas as pd
 
+from primsel.extensions.difficulty import planner_rows, planner_summary
 from primsel.extensions.difficulty_online import (
     best_selectors,
     method_rows,
@@ -52,3 +53,7 @@ save_npz(
 write_csv(snakemake.output.methods, pd.DataFrame(method_rows(level, runs, roles, losses, **boot)))
 write_csv(snakemake.output.speedups, pd.DataFrame(speedup_rows(level, runs, roles, **boot)))
 write_json(snakemake.output.roles, roles)
+# the level's planners from scratch, from the same runs (wall times: measurements)
+write_json(
+    snakemake.output.planners, planner_summary(planner_rows(runs["rrtconnect"], runs["prmstar"]))
+)

@@ -5,8 +5,9 @@ A level is a planar arm of n links among its own obstacle distribution (config
 library, costs, learners, the Table III baselines). This module adds what a level needs
 beyond that and combines the levels:
 
-* :func:`planner_runs`: planning from scratch on a level's first test problems, RRTConnect
-  to its first solution (capped) and PRM* for the paper's 1 s, each seeded per problem;
+* :func:`planner_rows`: the from-scratch planners of the level's online stage
+  (:mod:`primsel.extensions.difficulty_online`), RRTConnect to its first solution (capped)
+  and PRM* for the paper's 1 s, per problem;
 * :func:`planner_summary`: RRTConnect's time-to-first-solution distribution (mean,
   median, 90th percentile, solved), PRM*'s solve rate;
 * :func:`level_rows` / :func:`planner_level_row`: the rows of ``results/difficulty``'s
@@ -15,72 +16,49 @@ beyond that and combines the levels:
 
 from __future__ import annotations
 
-import logging
 import math
 from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
 
-from primsel.motion.planning import plan
-from primsel.seeding import derive_seed
-
-log = logging.getLogger(__name__)
-
 #: Columns of a level's losses kept in ``results/difficulty/table.csv``.
 LOSS_COLUMNS = ("test_loss", "test_loss_lo", "test_loss_hi", "test_accuracy")
 
 
-def planner_runs(
-    problems: Sequence,
-    domain,
-    seed: int,
-    *,
-    rrtconnect_cap_s: float,
-    prmstar_time_s: float,
-) -> list[dict]:
-    """Plan every problem from scratch with RRTConnect and with PRM*.
+def planner_rows(rrtconnect: Mapping, prmstar: Mapping) -> list[dict]:
+    """Per-problem rows of the from-scratch planners of a level's online stage.
 
     Parameters
     ----------
-    problems : sequence of Problem
-        The problems (their position is the problem id).
-    domain : MotionDomain
-        The level's robot.
-    seed : int
-        The study's seed; problem i's planners are seeded with
-        ``derive_seed(seed, "difficulty-plan", i)``.
-    rrtconnect_cap_s : float
-        RRTConnect runs to its first solution, at most this long.
-    prmstar_time_s : float
-        PRM*'s planning time (the paper's 1 s).
+    rrtconnect, prmstar : mapping of (n,) arrays
+        :func:`~primsel.extensions.online.planners.run_planner_baseline` of RRTConnect
+        (capped) and of PRM* on the same problems (``problem_id``, ``total_s``,
+        ``success``).
 
     Returns
     -------
     list of dict
-        Per problem: ``problem_id``, ``rrtconnect_solved``, ``rrtconnect_s`` (time to the
-        first solution, or the cap), ``rrtconnect_length``, ``prmstar_solved``,
-        ``prmstar_length``, ``prmstar_vertices``.
+        Per problem: ``problem_id``, ``rrtconnect_solved``, ``rrtconnect_s`` (its wall time:
+        to the first solution, or the cap), ``prmstar_solved``.
+
+    Raises
+    ------
+    ValueError
+        If the two runs are not of the same problems.
     """
-    rows = []
-    for i, problem in enumerate(problems):
-        s = derive_seed(seed, "difficulty-plan", i)
-        rrt = plan(problem, domain, seed=s, planner="rrtconnect", time_limit_s=rrtconnect_cap_s)
-        prm = plan(problem, domain, seed=s, planner="prmstar", time_limit_s=prmstar_time_s)
-        rows.append(
-            {
-                "problem_id": i,
-                "rrtconnect_solved": bool(rrt.solved),
-                "rrtconnect_s": float(rrt.seconds),
-                "rrtconnect_length": float(rrt.cost),
-                "prmstar_solved": bool(prm.solved),
-                "prmstar_length": float(prm.cost),
-                "prmstar_vertices": int(prm.vertices),
-            }
-        )
-        if (i + 1) % 10 == 0 or i + 1 == len(problems):
-            log.info("planned %d of %d problems", i + 1, len(problems))
-    return rows
+    ids = np.asarray(rrtconnect["problem_id"])
+    if not np.array_equal(ids, np.asarray(prmstar["problem_id"])):
+        raise ValueError("the RRTConnect and PRM* runs must be of the same problems")
+    return [
+        {
+            "problem_id": int(i),
+            "rrtconnect_solved": bool(rrtconnect["success"][k]),
+            "rrtconnect_s": float(rrtconnect["total_s"][k]),
+            "prmstar_solved": bool(prmstar["success"][k]),
+        }
+        for k, i in enumerate(ids)
+    ]
 
 
 def planner_summary(rows: Sequence[Mapping]) -> dict:
@@ -89,7 +67,7 @@ def planner_summary(rows: Sequence[Mapping]) -> dict:
     Parameters
     ----------
     rows : sequence of dict
-        :func:`planner_runs`' rows.
+        :func:`planner_rows`' rows.
 
     Returns
     -------
@@ -185,6 +163,6 @@ __all__ = [
     "LOSS_COLUMNS",
     "level_rows",
     "planner_level_row",
-    "planner_runs",
+    "planner_rows",
     "planner_summary",
 ]
