@@ -267,9 +267,14 @@ motion:
 # results/difficulty/table.csv.
 difficulty:
   levels:
-    paper:   {n_links: 4,  min_obstacles: 1,  max_obstacles: 8,  clutter: 0.0}
-    links7:  {n_links: 7,  min_obstacles: 4,  max_obstacles: 12, clutter: 0.0}
-    links10: {n_links: 10, min_obstacles: 12, max_obstacles: 20, clutter: 0.5}
+    # library_candidates: the level's own count of candidates planned (default: pools').
+    # The paper level plans the main study's candidates on the main study's arm, so its
+    # library is built from the main study's planning shards (nothing planned twice).
+    # The long arms' straight path is almost never free (few repeated paths) and PRM*
+    # solves about 9 in 10 of their candidates, so they need fewer candidates.
+    paper:   {n_links: 4,  min_obstacles: 1,  max_obstacles: 8,  clutter: 0.0, library_candidates: 330}
+    links7:  {n_links: 7,  min_obstacles: 4,  max_obstacles: 12, clutter: 0.0, library_candidates: 130}
+    links10: {n_links: 10, min_obstacles: 12, max_obstacles: 20, clutter: 0.5, library_candidates: 150}
   pools: {library: 100, library_candidates: 240, train: 200, test: 200}
   n_trials: 20              # trials per pair (the main study: 100): rates in steps of 0.05
   online:                   # on the first n_problems test problems: the best learned metric,

@@ -198,6 +198,10 @@ def test_the_table_labels_are_the_registry_labels():
         (lambda d, m: d["levels"]["links7"].update(min_obstacles=13), "links7: min_obstacles 13"),
         (lambda d, m: d["levels"]["paper"].update(min_radius=0.3), "paper: min_radius 0.3"),
         (lambda d, m: d["pools"].update(library_candidates=50), "library_candidates \\(50\\)"),
+        (
+            lambda d, m: d["levels"]["links10"].update(library_candidates=99),
+            "links10.library_candidates \\(99\\)",
+        ),
         (lambda d, m: m.update(domain="point_disc"), "motion.domain is 'point_disc'"),
     ],
 )

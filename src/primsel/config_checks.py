@@ -218,6 +218,11 @@ def check_difficulty(difficulty: dict, motion: dict) -> None:
             f"least difficulty.pools.library ({pools['library']})"
         )
     for name, level in difficulty["levels"].items():
+        if level.get("library_candidates", pools["library"]) < pools["library"]:
+            raise ConfigError(
+                f"difficulty.levels.{name}.library_candidates ({level['library_candidates']}) "
+                f"must be at least difficulty.pools.library ({pools['library']})"
+            )
         if level["min_obstacles"] > level["max_obstacles"]:
             raise ConfigError(
                 f"difficulty.levels.{name}: min_obstacles {level['min_obstacles']} exceeds "

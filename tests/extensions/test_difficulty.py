@@ -2,18 +2,24 @@
 
 from __future__ import annotations
 
+import copy
 import math
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
 
 from primsel.extensions.difficulty import (
     level_rows,
     planner_level_row,
     planner_rows,
     planner_summary,
+    plans_the_study_candidates,
 )
+
+CONFIG = yaml.safe_load((Path(__file__).parents[2] / "config.yaml").read_text())
 
 
 def test_planner_rows_pair_the_two_planners_problem_by_problem():
@@ -66,3 +72,41 @@ def test_level_rows_keep_every_selector_and_the_level():
     assert row["checks_per_second"] == pytest.approx(5e7)
     assert row["adapt_attempt_s"] == pytest.approx(2e-3)
     assert math.isnan(planner_level_row("x", {}, {})["checks_per_second"])
+
+
+def _level(motion, n_links, **problems):
+    return {**motion, "arm": {"n_links": n_links}, "problems": {**motion["problems"], **problems}}
+
+
+def test_a_level_shares_the_studys_planning_only_on_the_same_arm_obstacles_and_candidates():
+    motion = copy.deepcopy(CONFIG["motion"])
+    n = motion["pools"]["library_candidates"]
+    paper = _level(motion, 4, clutter=0.0)  # the paper's arm by the n-link rule
+    assert plans_the_study_candidates(motion, paper, n, n)
+    assert not plans_the_study_candidates(motion, paper, n, n - 1)
+    assert not plans_the_study_candidates(motion, _level(motion, 5), n, n)
+    assert not plans_the_study_candidates(motion, _level(motion, 4, clutter=0.2), n, n)
+    assert not plans_the_study_candidates(motion, _level(motion, 4, max_obstacles=9), n, n)
+    # a study whose own arm is not the paper's: the 4-link level plans its own
+    moved = copy.deepcopy(motion)
+    moved["arm"]["start"] = [0.0, 0.0, 0.0, 0.0]
+    assert not plans_the_study_candidates(moved, paper, n, n)
+
+
+def test_the_shipped_paper_level_takes_the_studys_planning_and_the_long_arms_do_not():
+    motion, levels = CONFIG["motion"], CONFIG["difficulty"]["levels"]
+    n = motion["pools"]["library_candidates"]
+    shared = {
+        name: plans_the_study_candidates(
+            motion,
+            _level(
+                motion,
+                lv["n_links"],
+                **{k: v for k, v in lv.items() if k not in ("n_links", "library_candidates")},
+            ),
+            n,
+            lv.get("library_candidates", CONFIG["difficulty"]["pools"]["library_candidates"]),
+        )
+        for name, lv in levels.items()
+    }
+    assert shared == {"paper": True, "links7": False, "links10": False}

@@ -75,6 +75,14 @@ def test_the_paper_level_is_the_main_study_array_for_array(study):
         np.testing.assert_array_equal(level_lib[key], main_lib[key])
 
 
+def test_the_paper_level_takes_the_main_studys_planning_shards(study):
+    work, _, _ = study
+    bench = work / "results" / "benchmarks"
+    assert not list((bench / "difficulty" / "paper" / "seed0").glob("plan_shard*.tsv"))
+    assert list((bench / "difficulty" / "links5" / "seed0").glob("plan_shard*.tsv"))
+    assert list((bench / "motion" / "seed0").glob("plan_shard*.tsv"))
+
+
 def test_the_longer_arm_has_its_own_dimension_and_clutter(study):
     work, cfg, _ = study
     lib = load(work / "results" / "difficulty" / "links5" / "seed0" / "library.npz")

@@ -326,6 +326,7 @@ def scaling_targets():
 
 
 # The difficulty study (difficulty.smk): one folder per level, the first motion seed.
+from primsel.extensions.difficulty import plans_the_study_candidates  # noqa: E402
 from primsel.motion.domain import domain_config  # noqa: E402
 
 DIFF = config.get("difficulty") or {"levels": {}}
@@ -351,6 +352,37 @@ def level_motion(level):
         **{k: lv[k] for k in LEVEL_PROBLEM_KEYS if k in lv},
     }
     return {**MOTION, "arm": {"n_links": lv["n_links"]}, "problems": problems}
+
+
+def level_pools(level):
+    """``difficulty.pools`` with the level's own ``library_candidates``, if it has one."""
+    pools = dict(DIFF["pools"])
+    if "library_candidates" in DIFF["levels"][level]:
+        pools["library_candidates"] = DIFF["levels"][level]["library_candidates"]
+    return pools
+
+
+def level_plans_the_study(level):
+    """The level plans the main study's candidates: take its library from the study's shards."""
+    return plans_the_study_candidates(
+        MOTION,
+        level_motion(level),
+        MOTION["pools"]["library_candidates"],
+        level_pools(level)["library_candidates"],
+    )
+
+
+def level_plan_files(suffix):
+    """The planning shards of a level's library: the main study's when it plans the same."""
+
+    def files(wildcards):
+        folder = MOTION_DIR if level_plans_the_study(wildcards.level) else DIFF_DIR
+        return [
+            f"{folder}/plan/shard{s}{suffix}".format(**wildcards)
+            for s in range(MOTION["planning"]["shards"])
+        ]
+
+    return files
 
 
 def level_domain(wildcards):

@@ -1,7 +1,9 @@
 # Stage: the difficulty study (not from the paper), `snakemake --cores 2 difficulty`.
 # One folder per level, results/difficulty/{level}/seed{seed}/ (the study's first seed):
 # the motion study's rules on the level's arm and obstacles, with the level's pool sizes
-# and trials per pair; then the level's online comparison and one combined table.
+# and trials per pair; then the level's online comparison and one combined table. A level
+# that plans the main study's candidates on its arm builds its library from the main
+# study's planning shards.
 # Nothing here is part of the default target.
 
 
@@ -19,7 +21,7 @@ use rule motion_problems as difficulty_problems with:
         f"{DIFF_BENCH}/problems.tsv"
     params:
         domain=level_domain,
-        pools=DIFF["pools"] if DIFF_LEVELS else {},
+        pools=lambda wc: level_pools(wc.level),
 
 
 use rule motion_plan_shard as difficulty_plan_shard with:
@@ -43,14 +45,8 @@ use rule motion_plan_shard as difficulty_plan_shard with:
 use rule motion_library as difficulty_library with:
     input:
         problems=f"{DIFF_DIR}/problems.npz",
-        shards=[
-            f"{DIFF_DIR}/plan/shard{s}.npz"
-            for s in range(MOTION["planning"]["shards"])
-        ],
-        timings=[
-            f"{DIFF_DIR}/plan/shard{s}_timing.json"
-            for s in range(MOTION["planning"]["shards"])
-        ],
+        shards=level_plan_files(".npz"),
+        timings=level_plan_files("_timing.json"),
         code=pkg(*MOTION_CODE),
     output:
         library=f"{DIFF_DIR}/library.npz",

@@ -171,6 +171,7 @@ properties:
             min_radius: {type: number, exclusiveMinimum: 0}
             max_radius: {type: number, exclusiveMinimum: 0}
             clutter: {type: number, minimum: 0, maximum: 1}
+            library_candidates: {type: integer, minimum: 2, description: "optional: the level's own count of candidates planned (default difficulty.pools.library_candidates)"}
       pools:
         type: object
         additionalProperties: false

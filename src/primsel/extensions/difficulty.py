@@ -11,7 +11,10 @@ beyond that and combines the levels:
 * :func:`planner_summary`: RRTConnect's time-to-first-solution distribution (mean,
   median, 90th percentile, solved), PRM*'s solve rate;
 * :func:`level_rows` / :func:`planner_level_row`: the rows of ``results/difficulty``'s
-  tables, with the level's adaptation throughput from its cost timing.
+  tables, with the level's adaptation throughput from its cost timing;
+* :func:`plans_the_study_candidates`: whether a level's library can be taken from the main
+  study's planning (the same arm, obstacles and candidates), instead of planning the same
+  problems a second time.
 """
 
 from __future__ import annotations
@@ -21,6 +24,8 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
+
+from primsel.motion.domain import domain_config, make_domain
 
 #: Columns of a level's losses kept in ``results/difficulty/table.csv``.
 LOSS_COLUMNS = ("test_loss", "test_loss_lo", "test_loss_hi", "test_accuracy")
@@ -166,3 +171,36 @@ __all__ = [
     "planner_rows",
     "planner_summary",
 ]
+
+
+def plans_the_study_candidates(
+    study_motion: Mapping, level_motion: Mapping, study_candidates: int, level_candidates: int
+) -> bool:
+    """Whether a level plans exactly the main study's library candidates.
+
+    The candidates are drawn from the seed, the pool sizes and the obstacle distribution,
+    and planned with the arm and ``motion.planning``; a level shares the study's seed and
+    planning settings by construction. So when its domain (the arm, the obstacle
+    distribution, the feature grid) and its candidate count equal the study's, its
+    planning shards would be the study's bit for bit, and the workflow builds its library
+    from the study's shards.
+
+    Parameters
+    ----------
+    study_motion, level_motion : mapping
+        The ``motion`` config section of the study and of the level.
+    study_candidates, level_candidates : int
+        ``library_candidates`` of the study's pools and of the level's.
+
+    Returns
+    -------
+    bool
+        True when both plan the same candidates on the same arm.
+    """
+    if int(study_candidates) != int(level_candidates):
+        return False
+    study = make_domain(domain_config(study_motion))
+    level = make_domain(domain_config(level_motion))
+    # the domains compare by value: the arm, the obstacle sampler (with its defaults, so
+    # ``clutter: 0`` equals no clutter key) and the feature grid
+    return type(study) is type(level) and study == level
