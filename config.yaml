@@ -267,12 +267,12 @@ motion:
 # results/difficulty/table.csv.
 difficulty:
   levels:
-    # library_candidates: the level's own count of candidates planned (default: pools').
-    # The paper level plans the main study's candidates on the main study's arm, so its
-    # library is built from the main study's planning shards (nothing planned twice).
-    # The long arms' straight path is almost never free (few repeated paths) and PRM*
-    # solves about 9 in 10 of their candidates, so they need fewer candidates.
-    paper:   {n_links: 4,  min_obstacles: 1,  max_obstacles: 8,  clutter: 0.0, library_candidates: 330}
+    # main_study: true makes a level the main study itself (its first seed's library, costs,
+    # learners and Table III baselines, at motion.pools and motion.adapt.n_trials): only its
+    # online comparison runs. library_candidates: a level's own count of candidates planned
+    # (default: pools'). The long arms' straight path is almost never free (few repeated
+    # paths) and PRM* solves about 9 in 10 of their candidates, so they need fewer.
+    paper:   {n_links: 4,  min_obstacles: 1,  max_obstacles: 8,  clutter: 0.0, main_study: true}
     links7:  {n_links: 7,  min_obstacles: 4,  max_obstacles: 12, clutter: 0.0, library_candidates: 130}
     links10: {n_links: 10, min_obstacles: 12, max_obstacles: 20, clutter: 0.5, library_candidates: 150}
   pools: {library: 100, library_candidates: 240, train: 200, test: 200}
@@ -284,4 +284,6 @@ difficulty:
     n_problems: 40
     plan_time_s: 1.0
     rrtconnect_cap_s: 5.0
-    cost_cap_s: 5.0         # PRM* run to the learned pipeline's path length, at most this long
+    cost_cap_s: 5.0         # a planner run to the learned pipeline's path length, at most this long
+    equal_length_planners: [prmstar, bitstar]   # the asymptotically optimal planners so run
+                                                # (the ompl wheel has no AIT*)

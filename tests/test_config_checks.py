@@ -202,7 +202,24 @@ def test_the_table_labels_are_the_registry_labels():
             lambda d, m: d["levels"]["links10"].update(library_candidates=99),
             "links10.library_candidates \\(99\\)",
         ),
+        (
+            lambda d, m: d["levels"]["paper"].update(max_obstacles=9),
+            "paper.main_study: the level's arm or obstacles",
+        ),
+        (lambda d, m: d["levels"]["paper"].update(n_links=5), "paper.main_study"),
+        (
+            lambda d, m: d["levels"]["paper"].update(library_candidates=330),
+            "paper: main_study takes the main study's pools",
+        ),
         (lambda d, m: m.update(domain="point_disc"), "motion.domain is 'point_disc'"),
+        (
+            lambda d, m: d["online"].update(equal_length_planners=["bitstar"]),
+            "equal_length_planners must include prmstar",
+        ),
+        (
+            lambda d, m: d["online"].update(equal_length_planners=["prmstar", "aitstar"]),
+            "the installed ompl wheel has no aitstar",
+        ),
     ],
 )
 def test_a_difficulty_level_the_study_cannot_run_is_named(change, match):

@@ -217,6 +217,7 @@ def check_difficulty(difficulty: dict, motion: dict) -> None:
             f"difficulty.pools.library_candidates ({pools['library_candidates']}) must be at "
             f"least difficulty.pools.library ({pools['library']})"
         )
+    _check_equal_length_planners(difficulty["online"]["equal_length_planners"])
     for name, level in difficulty["levels"].items():
         if level.get("library_candidates", pools["library"]) < pools["library"]:
             raise ConfigError(
@@ -232,6 +233,40 @@ def check_difficulty(difficulty: dict, motion: dict) -> None:
         hi = level.get("max_radius", motion["problems"]["max_radius"])
         if lo > hi:
             raise ConfigError(f"difficulty.levels.{name}: min_radius {lo} exceeds max_radius {hi}")
+        if level.get("main_study"):
+            _check_main_study_level(name, level, motion)
+
+
+def _check_equal_length_planners(planners: list) -> None:
+    """PRM* (the picture's line) and only planners the installed OMPL wheel has."""
+    from primsel.motion.planning import available_planners
+
+    key = "difficulty.online.equal_length_planners"
+    if "prmstar" not in planners:
+        raise ConfigError(f"{key} must include prmstar (the picture's line), got {planners}")
+    missing = [name for name in planners if name not in available_planners()]
+    if missing:
+        raise ConfigError(
+            f"{key}: the installed ompl wheel has no {', '.join(missing)} "
+            f"(available: {', '.join(available_planners())})"
+        )
+
+
+def _check_main_study_level(name: str, level: dict, motion: dict) -> None:
+    """A ``main_study`` level must be the main study's domain and take its pools."""
+    from primsel.extensions.difficulty import level_motion, same_domain
+
+    if "library_candidates" in level:
+        raise ConfigError(
+            f"difficulty.levels.{name}: main_study takes the main study's pools "
+            "(motion.pools); drop library_candidates"
+        )
+    if not same_domain(motion, level_motion(motion, level)):
+        raise ConfigError(
+            f"difficulty.levels.{name}.main_study: the level's arm or obstacles (n_links, "
+            "min_obstacles, max_obstacles, radii, clutter) differ from the main study's "
+            "(motion.arm, motion.problems)"
+        )
 
 
 def describe_schema_errors(config: dict, schema: dict) -> str:

@@ -12,11 +12,14 @@ import pytest
 import yaml
 
 from primsel.extensions.difficulty import (
+    is_main_study,
+    level_motion,
     level_rows,
     planner_level_row,
     planner_rows,
     planner_summary,
     plans_the_study_candidates,
+    same_domain,
 )
 
 CONFIG = yaml.safe_load((Path(__file__).parents[2] / "config.yaml").read_text())
@@ -75,7 +78,7 @@ def test_level_rows_keep_every_selector_and_the_level():
 
 
 def _level(motion, n_links, **problems):
-    return {**motion, "arm": {"n_links": n_links}, "problems": {**motion["problems"], **problems}}
+    return level_motion(motion, {"n_links": n_links, **problems})
 
 
 def test_a_level_shares_the_studys_planning_only_on_the_same_arm_obstacles_and_candidates():
@@ -93,20 +96,17 @@ def test_a_level_shares_the_studys_planning_only_on_the_same_arm_obstacles_and_c
     assert not plans_the_study_candidates(moved, paper, n, n)
 
 
-def test_the_shipped_paper_level_takes_the_studys_planning_and_the_long_arms_do_not():
+def test_a_level_is_the_study_with_its_arm_and_obstacles():
+    motion = CONFIG["motion"]
+    lv = level_motion(motion, {"n_links": 7, "min_obstacles": 4, "max_obstacles": 12, "x": 1})
+    assert lv["arm"] == {"n_links": 7}
+    assert lv["problems"] == {**motion["problems"], "min_obstacles": 4, "max_obstacles": 12}
+    assert lv["adapt"] == motion["adapt"] and lv["planning"] == motion["planning"]
+
+
+def test_the_shipped_paper_level_is_the_main_study_and_the_long_arms_are_not():
     motion, levels = CONFIG["motion"], CONFIG["difficulty"]["levels"]
-    n = motion["pools"]["library_candidates"]
-    shared = {
-        name: plans_the_study_candidates(
-            motion,
-            _level(
-                motion,
-                lv["n_links"],
-                **{k: v for k, v in lv.items() if k not in ("n_links", "library_candidates")},
-            ),
-            n,
-            lv.get("library_candidates", CONFIG["difficulty"]["pools"]["library_candidates"]),
-        )
-        for name, lv in levels.items()
-    }
-    assert shared == {"paper": True, "links7": False, "links10": False}
+    assert {name for name, lv in levels.items() if is_main_study(lv)} == {"paper"}
+    assert same_domain(motion, level_motion(motion, levels["paper"]))
+    for name in ("links7", "links10"):
+        assert not same_domain(motion, level_motion(motion, levels[name]))

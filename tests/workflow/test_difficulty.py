@@ -1,9 +1,11 @@
 """The difficulty study (`snakemake difficulty`): levels of n-link arms, apart from the default.
 
-A tiny study of two levels: the paper's 4-link arm and a 5-link arm among cluttered discs.
+A tiny study of three levels: the main study itself, the paper's 4-link arm by the n-link rule
+at the difficulty study's own pools, and a 5-link arm among cluttered discs.
 """
 
 import copy
+import json
 
 import numpy as np
 import pandas as pd
@@ -30,15 +32,22 @@ def study(tmp_path_factory):
     pools, problems = cfg["motion"]["pools"], cfg["motion"]["problems"]
     cfg["difficulty"] = {
         "levels": {
-            # the main study's arm (by the n-link rule) and obstacles
+            # the main study itself: only its online comparison runs
             "paper": {
+                "n_links": 4,
+                "min_obstacles": problems["min_obstacles"],
+                "max_obstacles": problems["max_obstacles"],
+                "main_study": True,
+            },
+            # the main study's arm (by the n-link rule) and obstacles at the level's pools
+            "planned": {
                 "n_links": 4,
                 "min_obstacles": problems["min_obstacles"],
                 "max_obstacles": problems["max_obstacles"],
             },
             "links5": {"n_links": 5, "min_obstacles": 3, "max_obstacles": 6, "clutter": 0.5},
         },
-        # the paper level plans the main study's candidates into a library of its size
+        # the planned level plans the main study's candidates into a library of its size
         "pools": {
             "library": pools["library"],
             "library_candidates": pools["library_candidates"],
@@ -46,12 +55,17 @@ def study(tmp_path_factory):
             "test": 6,
         },
         "n_trials": 5,
-        "online": {"n_problems": 3, "plan_time_s": 0.1, "rrtconnect_cap_s": 1.0, "cost_cap_s": 0.3},
+        "online": {
+            "n_problems": 3,
+            "plan_time_s": 0.1,
+            "rrtconnect_cap_s": 1.0,
+            "cost_cap_s": 0.3,
+            "equal_length_planners": ["prmstar", "bitstar"],
+        },
     }
     work = make_workdir(tmp_path_factory.mktemp("difficulty"), cfg)
     default_jobs = planned_jobs(work)
     run_snakemake(work, "difficulty")
-    run_snakemake(work, "results/motion/seed0/library.npz")  # the main study's library
     return work, cfg, default_jobs
 
 
@@ -60,27 +74,50 @@ def test_the_default_target_builds_nothing_of_the_difficulty_study(study):
     assert default_jobs and not [r for r, _ in default_jobs if r.startswith("difficulty")]
 
 
-def test_the_paper_level_is_the_main_study_array_for_array(study):
+def test_the_four_link_level_draws_and_plans_the_main_studys_arrays(study):
     work, _, _ = study
     res = work / "results"
     main = load(res / "motion" / "seed0" / "problems.npz")
-    level = load(res / "difficulty" / "paper" / "seed0" / "problems.npz")
+    level = load(res / "difficulty" / "planned" / "seed0" / "problems.npz")
     for split in ("library", "train", "test"):
         n = level[f"{split}_X"].shape[0]
         for key in ("X", "centres", "radii", "counts"):
             np.testing.assert_array_equal(level[f"{split}_{key}"], main[f"{split}_{key}"][:n])
     main_lib = load(res / "motion" / "seed0" / "library.npz")
-    level_lib = load(res / "difficulty" / "paper" / "seed0" / "library.npz")
+    level_lib = load(res / "difficulty" / "planned" / "seed0" / "library.npz")
     for key in ("candidate_ids", "X", "path_points", "path_offsets"):
         np.testing.assert_array_equal(level_lib[key], main_lib[key])
 
 
-def test_the_paper_level_takes_the_main_studys_planning_shards(study):
+def test_the_four_link_level_takes_the_main_studys_planning_shards(study):
     work, _, _ = study
     bench = work / "results" / "benchmarks"
-    assert not list((bench / "difficulty" / "paper" / "seed0").glob("plan_shard*.tsv"))
+    assert not list((bench / "difficulty" / "planned" / "seed0").glob("plan_shard*.tsv"))
     assert list((bench / "difficulty" / "links5" / "seed0").glob("plan_shard*.tsv"))
     assert list((bench / "motion" / "seed0").glob("plan_shard*.tsv"))
+
+
+def test_the_main_study_level_is_the_main_studys_first_seed(study):
+    work, cfg, _ = study
+    res = work / "results"
+    # nothing of the motion study is rebuilt for it: only its online comparison
+    assert sorted(p.name for p in (res / "difficulty" / "paper" / "seed0").iterdir()) == [
+        "online.npz",
+        "online_methods.csv",
+        "online_roles.json",
+        "online_speedups.csv",
+        "planners.json",
+    ]
+    losses = pd.read_csv(res / "difficulty" / "losses.csv")
+    paper = losses[losses["level"] == "paper"].set_index("method")
+    assert paper["main_study"].all() and not losses[losses["level"] != "paper"]["main_study"].any()
+    main = pd.read_csv(res / "tables" / "table3_baselines.csv").set_index("method")
+    np.testing.assert_array_equal(paper.loc[main.index, "test_loss"], main["test_loss"])
+    roles = json.loads((res / "difficulty" / "paper" / "seed0" / "online_roles.json").read_text())
+    learned = [m for m in cfg["learners"] if m not in ("random", "euclidean")]
+    assert main.loc[roles["metric"], "test_loss"] == main.loc[learned, "test_loss"].min()
+    summary = (res / "difficulty" / "summary.md").read_text()
+    assert "Level `paper` is the main study itself" in summary
 
 
 def test_the_longer_arm_has_its_own_dimension_and_clutter(study):
@@ -99,10 +136,10 @@ def test_the_longer_arm_has_its_own_dimension_and_clutter(study):
 def test_every_level_compares_the_pipelines_with_the_planners(study):
     work, cfg, _ = study
     table = pd.read_csv(work / "results" / "difficulty" / "table.csv")
-    assert list(dict.fromkeys(table["level"])) == ["paper", "links5"]
+    assert list(dict.fromkeys(table["level"])) == ["paper", "planned", "links5"]
     for _, sub in table.groupby("level"):
         methods = set(sub["method"])
-        assert {"rrtconnect", "prmstar", "prmstar_equal_length"} <= methods
+        assert {"rrtconnect", "prmstar", "prmstar_equal_length", "bitstar_equal_length"} <= methods
         pipelines = sub[sub["fallback"].notna() & (sub["fallback"] != "")]
         assert len(pipelines) == 6 and set(pipelines["fallback"]) == {"prmstar", "rrtconnect"}
         assert set(pipelines["role"]) == {"metric", "predictor", "fullscan"}
@@ -132,3 +169,13 @@ def test_the_crossovers_follow_the_speedup_intervals(study):
         )
     if not cross["beats_rrtconnect"].any():
         assert "At no level does the best learned metric beat RRTConnect" in summary
+
+
+def test_both_optimal_planners_are_compared_at_equal_length(study):
+    work, _, _ = study
+    speedups = pd.read_csv(work / "results" / "difficulty" / "speedups.csv")
+    equal = speedups[speedups["comparison"] == "equal_length"]
+    for _, sub in equal.groupby("level"):
+        assert set(sub["reference"]) == {"prmstar", "bitstar"}
+        both = sub.dropna(subset=["speedup_lo", "speedup_hi"])
+        assert (both["speedup_lo"] <= both["speedup_hi"]).all()

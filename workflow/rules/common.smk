@@ -326,7 +326,11 @@ def scaling_targets():
 
 
 # The difficulty study (difficulty.smk): one folder per level, the first motion seed.
-from primsel.extensions.difficulty import plans_the_study_candidates  # noqa: E402
+from primsel.extensions.difficulty import (  # noqa: E402
+    is_main_study,
+    level_motion as motion_of_level,
+    plans_the_study_candidates,
+)
 from primsel.motion.domain import domain_config  # noqa: E402
 
 DIFF = config.get("difficulty") or {"levels": {}}
@@ -335,23 +339,30 @@ DIFF_SEED = MOTION_SEEDS[0]
 DIFF_DIR = "results/difficulty/{level}/seed{seed}"
 DIFF_LOG = "results/logs/difficulty/{level}/seed{seed}"
 DIFF_BENCH = "results/benchmarks/difficulty/{level}/seed{seed}"
-LEVEL_PROBLEM_KEYS = (
-    "min_obstacles",
-    "max_obstacles",
-    "min_radius",
-    "max_radius",
-    "clutter",
-)
 
 
 def level_motion(level):
     """The ``motion`` section of a level: the study's, with the level's arm and obstacles."""
-    lv = DIFF["levels"][level]
-    problems = {
-        **MOTION["problems"],
-        **{k: lv[k] for k in LEVEL_PROBLEM_KEYS if k in lv},
-    }
-    return {**MOTION, "arm": {"n_links": lv["n_links"]}, "problems": problems}
+    return motion_of_level(MOTION, DIFF["levels"][level])
+
+
+def level_folder(level, seed):
+    """A level's motion-study files: the main study's seed folder for a main-study level."""
+    if is_main_study(DIFF["levels"][level]):
+        return MOTION_DIR.format(seed=seed)
+    return DIFF_DIR.format(level=level, seed=seed)
+
+
+def level_file(name):
+    """A rule input: the file ``name`` of the level's motion-study files."""
+    return lambda wc: f"{level_folder(wc.level, wc.seed)}/{name}"
+
+
+def level_baselines_file(level, seed):
+    """A level's Table III baselines (the main study's table for a main-study level)."""
+    if is_main_study(DIFF["levels"][level]):
+        return "results/tables/table3_baselines.csv"
+    return f"{level_folder(level, seed)}/table3_baselines.csv"
 
 
 def level_pools(level):

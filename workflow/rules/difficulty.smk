@@ -3,7 +3,8 @@
 # the motion study's rules on the level's arm and obstacles, with the level's pool sizes
 # and trials per pair; then the level's online comparison and one combined table. A level
 # that plans the main study's candidates on its arm builds its library from the main
-# study's planning shards.
+# study's planning shards; a main-study level (main_study: true) is the main study's first
+# seed as it is, and only its online comparison runs.
 # Nothing here is part of the default target.
 
 
@@ -174,11 +175,9 @@ use rule motion_baselines as difficulty_baselines with:
 
 rule difficulty_table:
     input:
-        baselines=expand(
-            f"{DIFF_DIR}/table3_baselines.csv", level=DIFF_LEVELS, seed=DIFF_SEED
-        ),
+        baselines=[level_baselines_file(lv, DIFF_SEED) for lv in DIFF_LEVELS],
         planners=expand(f"{DIFF_DIR}/planners.json", level=DIFF_LEVELS, seed=DIFF_SEED),
-        costs=expand(f"{DIFF_DIR}/costs_timing.json", level=DIFF_LEVELS, seed=DIFF_SEED),
+        costs=[f"{level_folder(lv, DIFF_SEED)}/costs_timing.json" for lv in DIFF_LEVELS],
         methods=expand(
             f"{DIFF_DIR}/online_methods.csv", level=DIFF_LEVELS, seed=DIFF_SEED
         ),
@@ -226,9 +225,9 @@ rule difficulty:
 
 rule difficulty_online:
     input:
-        data=f"{DIFF_DIR}/data.npz",
-        baselines=f"{DIFF_DIR}/table3_baselines.csv",
-        models=level_fitted_files("model.npz"),
+        data=level_file("data.npz"),
+        baselines=lambda wc: level_baselines_file(wc.level, wc.seed),
+        models=lambda wc: [level_file(f"{m}/model.npz")(wc) for m in FITTED],
         code=learner_code(
             *FITTED,
             extra=(

@@ -172,6 +172,7 @@ properties:
             max_radius: {type: number, exclusiveMinimum: 0}
             clutter: {type: number, minimum: 0, maximum: 1}
             library_candidates: {type: integer, minimum: 2, description: "optional: the level's own count of candidates planned (default difficulty.pools.library_candidates)"}
+            main_study: {type: boolean, description: "optional: the level is the main study itself (its first seed's library, costs, learners and baselines at motion.pools and motion.adapt.n_trials); only its online comparison runs; its arm and obstacles must be the main study's"}
       pools:
         type: object
         additionalProperties: false
@@ -185,12 +186,18 @@ properties:
       online:
         type: object
         additionalProperties: false
-        required: [n_problems, plan_time_s, rrtconnect_cap_s, cost_cap_s]
+        required: [n_problems, plan_time_s, rrtconnect_cap_s, cost_cap_s, equal_length_planners]
         properties:
           n_problems: {$ref: "#/$defs/positive_int"}
           plan_time_s: {type: number, exclusiveMinimum: 0}
           rrtconnect_cap_s: {type: number, exclusiveMinimum: 0}
           cost_cap_s: {type: number, exclusiveMinimum: 0}
+          equal_length_planners:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {enum: [prmstar, bitstar, aitstar]}
+            description: "asymptotically optimal planners run to the learned pipeline's path length; prmstar must be among them (the picture's line)"
   motion:
     type: object
     additionalProperties: false

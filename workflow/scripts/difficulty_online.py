@@ -43,6 +43,7 @@ runs = run_level(
     rrtconnect_cap_s=p.online["rrtconnect_cap_s"],
     cost_cap_s=p.online["cost_cap_s"],
     metric=roles["metric"],
+    equal_length_planners=p.online["equal_length_planners"],
     progress=lambda name: log.info("%s: %s on %d problems", level, name, n),
 )
 boot = {"level": p.level, "n_resamples": p.n_resamples, "seed": p.interval_seed}

@@ -12,9 +12,12 @@ beyond that and combines the levels:
   median, 90th percentile, solved), PRM*'s solve rate;
 * :func:`level_rows` / :func:`planner_level_row`: the rows of ``results/difficulty``'s
   tables, with the level's adaptation throughput from its cost timing;
+* :func:`level_motion`: the ``motion`` section of a level (the study's, with the level's
+  arm and obstacles);
 * :func:`plans_the_study_candidates`: whether a level's library can be taken from the main
   study's planning (the same arm, obstacles and candidates), instead of planning the same
-  problems a second time.
+  problems a second time; a level with ``main_study: true`` is the main study itself
+  (:func:`is_main_study`).
 """
 
 from __future__ import annotations
@@ -26,6 +29,9 @@ import numpy as np
 import pandas as pd
 
 from primsel.motion.domain import domain_config, make_domain
+
+#: Keys of a level that replace the study's ``motion.problems`` keys.
+LEVEL_PROBLEM_KEYS = ("min_obstacles", "max_obstacles", "min_radius", "max_radius", "clutter")
 
 #: Columns of a level's losses kept in ``results/difficulty/table.csv``.
 LOSS_COLUMNS = ("test_loss", "test_loss_lo", "test_loss_hi", "test_accuracy")
@@ -117,7 +123,8 @@ def level_rows(level: str, spec: Mapping, baselines: pd.DataFrame) -> list[dict]
     -------
     list of dict
         ``level``, ``n_links``, ``min_obstacles``, ``max_obstacles``, ``clutter``,
-        ``method``, ``from_paper`` and :data:`LOSS_COLUMNS`.
+        ``main_study`` (:func:`is_main_study`), ``method``, ``from_paper`` and
+        :data:`LOSS_COLUMNS`.
     """
     head = {
         "level": level,
@@ -125,6 +132,7 @@ def level_rows(level: str, spec: Mapping, baselines: pd.DataFrame) -> list[dict]
         "min_obstacles": int(spec["min_obstacles"]),
         "max_obstacles": int(spec["max_obstacles"]),
         "clutter": float(spec.get("clutter", 0.0)),
+        "main_study": is_main_study(spec),
     }
     cols = [c for c in LOSS_COLUMNS if c in baselines.columns]
     return [
@@ -164,15 +172,6 @@ def planner_level_row(level: str, planners: Mapping, costs_timing: Mapping) -> d
     }
 
 
-__all__ = [
-    "LOSS_COLUMNS",
-    "level_rows",
-    "planner_level_row",
-    "planner_rows",
-    "planner_summary",
-]
-
-
 def plans_the_study_candidates(
     study_motion: Mapping, level_motion: Mapping, study_candidates: int, level_candidates: int
 ) -> bool:
@@ -180,10 +179,10 @@ def plans_the_study_candidates(
 
     The candidates are drawn from the seed, the pool sizes and the obstacle distribution,
     and planned with the arm and ``motion.planning``; a level shares the study's seed and
-    planning settings by construction. So when its domain (the arm, the obstacle
-    distribution, the feature grid) and its candidate count equal the study's, its
-    planning shards would be the study's bit for bit, and the workflow builds its library
-    from the study's shards.
+    planning settings by construction. So when its domain
+    (:func:`same_domain`) and its candidate count equal the
+    study's, its planning shards would be the study's bit for bit, and the workflow builds
+    its library from the study's shards.
 
     Parameters
     ----------
@@ -197,10 +196,82 @@ def plans_the_study_candidates(
     bool
         True when both plan the same candidates on the same arm.
     """
-    if int(study_candidates) != int(level_candidates):
-        return False
-    study = make_domain(domain_config(study_motion))
-    level = make_domain(domain_config(level_motion))
-    # the domains compare by value: the arm, the obstacle sampler (with its defaults, so
-    # ``clutter: 0`` equals no clutter key) and the feature grid
-    return type(study) is type(level) and study == level
+    return int(study_candidates) == int(level_candidates) and same_domain(
+        study_motion, level_motion
+    )
+
+
+def same_domain(motion_a: Mapping, motion_b: Mapping) -> bool:
+    """Whether two ``motion`` config sections give the same domain.
+
+    The domains compare by value: for the planar arm, the arm, the obstacle sampler (with
+    its defaults filled in, so ``clutter: 0`` equals no ``clutter`` key) and the feature
+    grid. Equal domains draw the same problems and features from the same seed.
+
+    Parameters
+    ----------
+    motion_a, motion_b : mapping
+        ``motion`` config sections (with ``problems``).
+
+    Returns
+    -------
+    bool
+        True when both build equal domains of one type.
+    """
+    a = make_domain(domain_config(motion_a))
+    b = make_domain(domain_config(motion_b))
+    return type(a) is type(b) and a == b
+
+
+def level_motion(motion: Mapping, level: Mapping) -> dict:
+    """The ``motion`` section of a difficulty level.
+
+    Parameters
+    ----------
+    motion : mapping
+        The study's ``motion`` section.
+    level : mapping
+        An entry of ``difficulty.levels``: ``n_links`` and the obstacle keys
+        (:data:`LEVEL_PROBLEM_KEYS`) it sets.
+
+    Returns
+    -------
+    dict
+        The study's section with the arm of the n-link rule and the level's obstacles.
+    """
+    problems = {**motion["problems"], **{k: level[k] for k in LEVEL_PROBLEM_KEYS if k in level}}
+    return {**motion, "arm": {"n_links": int(level["n_links"])}, "problems": problems}
+
+
+def is_main_study(level: Mapping) -> bool:
+    """Whether a level is the main study itself (``main_study: true``).
+
+    Such a level takes the main study's first seed as it is (its library, costs, learners
+    and Table III baselines, at ``motion.pools`` and ``motion.adapt.n_trials``) and adds
+    only its online comparison; its arm and obstacles must be the study's.
+
+    Parameters
+    ----------
+    level : mapping
+        An entry of ``difficulty.levels``.
+
+    Returns
+    -------
+    bool
+        The flag, False when absent.
+    """
+    return bool(level.get("main_study", False))
+
+
+__all__ = [
+    "LEVEL_PROBLEM_KEYS",
+    "LOSS_COLUMNS",
+    "is_main_study",
+    "level_motion",
+    "level_rows",
+    "planner_level_row",
+    "planner_rows",
+    "planner_summary",
+    "plans_the_study_candidates",
+    "same_domain",
+]

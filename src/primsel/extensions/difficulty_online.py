@@ -46,6 +46,9 @@ ROLES = ("metric", "predictor", "fullscan")
 #: The two fallbacks of every pipeline.
 FALLBACKS = ("prmstar", "rrtconnect")
 
+#: Suffix of the run of a planner to the learned pipeline's path length.
+EQUAL_LENGTH = "_equal_length"
+
 
 def best_selectors(baselines: pd.DataFrame, learners: Sequence[str]) -> dict[str, str]:
     """The level's best learned metric and best cost predictor by test loss, and the scan.
@@ -95,6 +98,7 @@ def run_level(
     rrtconnect_cap_s: float,
     cost_cap_s: float,
     metric: str,
+    equal_length_planners: Sequence[str] = ("prmstar",),
     progress=None,
 ) -> dict[str, dict]:
     """Every pipeline and planner of a level on the same problems.
@@ -121,9 +125,12 @@ def run_level(
     rrtconnect_cap_s : float
         RRTConnect's cap, as fallback and from scratch.
     cost_cap_s : float
-        The cap of PRM* run to the best learned metric's path length.
+        The cap of a planner run to the best learned metric's path length.
     metric : str
         The best learned metric's name (its PRM*-fallback pipeline sets the lengths).
+    equal_length_planners : sequence of str
+        The asymptotically optimal planners run to that length (``"prmstar"``,
+        ``"bitstar"``, ``"aitstar"``: :func:`run_cost_threshold`).
     progress : callable, optional
         ``progress(name)`` before each run.
 
@@ -132,8 +139,8 @@ def run_level(
     dict
         Run name -> per-problem arrays: ``{selector}+{fallback}`` (:func:`run_online`
         with ``simplify=True``), ``rrtconnect`` and ``prmstar``
-        (:func:`run_planner_baseline`), ``prmstar_equal_length``
-        (:func:`run_cost_threshold`).
+        (:func:`run_planner_baseline`), ``{planner}_equal_length`` for each equal-length
+        planner (:func:`run_cost_threshold`).
     """
     ids = np.arange(len(problems))
     runs = {}
@@ -160,17 +167,18 @@ def run_level(
         runs[planner] = run_planner_baseline(
             problems, domain, planner, limit, seed, problem_ids=ids
         )
-    if progress is not None:
-        progress("prmstar_equal_length")
-    runs["prmstar_equal_length"] = run_cost_threshold(
-        problems,
-        runs[f"{metric}+prmstar"]["path_length_simplified"],
-        domain,
-        "prmstar",
-        cost_cap_s,
-        seed,
-        problem_ids=ids,
-    )
+    for planner in equal_length_planners:
+        if progress is not None:
+            progress(f"{planner}{EQUAL_LENGTH}")
+        runs[f"{planner}{EQUAL_LENGTH}"] = run_cost_threshold(
+            problems,
+            runs[f"{metric}+prmstar"]["path_length_simplified"],
+            domain,
+            planner,
+            cost_cap_s,
+            seed,
+            problem_ids=ids,
+        )
     return runs
 
 
@@ -222,7 +230,7 @@ def method_rows(
         selector, _, fallback = name.partition("+")
         t = np.asarray(run["total_s"], dtype=float)
         ok = np.asarray(run["success"], dtype=bool)
-        if name == "prmstar_equal_length":
+        if name.endswith(EQUAL_LENGTH):
             keep = np.asarray(run["ran"], dtype=bool)
             t, ok = t[keep], np.asarray(run["reached"], dtype=bool)[keep]
         mean, lo, hi = _mean_interval(t, level, n_resamples, seed)
@@ -286,7 +294,11 @@ def speedup_rows(
         )
     out += equal_length_rows(
         runs[f"{metric}+prmstar"],
-        {"prmstar": runs["prmstar_equal_length"]},
+        {
+            name.removesuffix(EQUAL_LENGTH): run
+            for name, run in runs.items()
+            if name.endswith(EQUAL_LENGTH)
+        },
         method=f"{metric}+prmstar",
         **boot,
     )

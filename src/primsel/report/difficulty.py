@@ -5,6 +5,8 @@ Takes the study's tables (DataFrames) and returns Markdown; nothing here compute
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import pandas as pd
 
 from primsel.report.tables import interval_cell, markdown_table, method_label
@@ -55,8 +57,68 @@ def crossover_statement(crossovers: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
+#: The fair comparisons of the summary, in order: (a), (b), (c) and the measured ratio.
+FAIR_COMPARISONS = {
+    "first_solution": "(a) first solution",
+    "equal_length": "(b) equal path length",
+    "formula_nominal": "(c) paper's formula, nominal times",
+    "formula_measured": "(c) paper's formula, measured times",
+    "measured": "measured ratio to PRM* (1 s)",
+}
+
+
+def fair_speedup_rows(speedups: pd.DataFrame, crossovers: pd.DataFrame) -> list[list[str]]:
+    """Rows of the summary's fair-speedup table: the best learned metric's pipelines.
+
+    Parameters
+    ----------
+    speedups : pandas.DataFrame
+        ``results/difficulty/speedups.csv``.
+    crossovers : pandas.DataFrame
+        ``results/difficulty/crossovers.csv`` (its ``metric`` rows name the selector).
+
+    Returns
+    -------
+    list of list of str
+        Level, comparison, pipeline, reference, speedup with its interval (``>=`` when a
+        reference's unreached problems were counted at its cap), and the reference's
+        success rate where it has one; over all problems, or those the pipeline returned a
+        path for at equal length.
+    """
+    metric = {
+        r["level"]: r["selector"] for r in crossovers.to_dict("records") if r["role"] == "metric"
+    }
+    rows = []
+    for r in speedups.to_dict("records"):
+        name = metric.get(r["level"])
+        if r["comparison"] not in FAIR_COMPARISONS or name is None:
+            continue
+        if not str(r["method"]).startswith(f"{name}+"):
+            continue
+        if r["problems"] not in ("all", "with_target"):
+            continue
+        bound = ">= " if r.get("lower_bound") in (True, "True") else ""
+        rate = r.get("reference_success_rate")
+        rows.append(
+            [
+                r["level"],
+                FAIR_COMPARISONS[r["comparison"]],
+                f"{method_label(name)} + {r['method'].partition('+')[2]}",
+                str(r["reference"]),
+                bound + _speedup(r, "speedup"),
+                "" if rate is None or rate != rate else f"{rate:.2f}",
+            ]
+        )
+    return rows
+
+
 def difficulty_markdown(
-    methods: pd.DataFrame, crossovers: pd.DataFrame, planners: pd.DataFrame, level: float
+    methods: pd.DataFrame,
+    crossovers: pd.DataFrame,
+    planners: pd.DataFrame,
+    level: float,
+    main_study_levels: Sequence[str] = (),
+    speedups: pd.DataFrame | None = None,
 ) -> str:
     """The difficulty study's section: the crossovers and every level's methods.
 
@@ -70,6 +132,11 @@ def difficulty_markdown(
         ``results/difficulty/planners.csv``.
     level : float
         Coverage of the intervals.
+    main_study_levels : sequence of str
+        Levels that are the main study itself (``main_study: true``).
+    speedups : pandas.DataFrame, optional
+        ``results/difficulty/speedups.csv``: the fair speedups of the best learned
+        metric's pipelines.
 
     Returns
     -------
@@ -77,6 +144,13 @@ def difficulty_markdown(
     """
     pct = f"{100 * level:g} %"
     out = ["## The difficulty study\n", crossover_statement(crossovers), ""]
+    if main_study_levels:
+        names = ", ".join(f"`{name}`" for name in main_study_levels)
+        out.append(
+            f"Level {names} is the main study itself: its library, costs, learners and "
+            "test losses are the main study's first seed (`results/tables/"
+            "table3_baselines.csv`); only its online comparison is the difficulty study's.\n"
+        )
     rows = [
         [
             r["level"],
@@ -96,6 +170,18 @@ def difficulty_markdown(
             ["Level", "Selector", "Role", "vs RRTConnect", "vs the full scan's pipeline"], rows
         )
     )
+    if speedups is not None:
+        out.append(
+            f"\nFair speedups of the best learned metric's pipelines ({pct} paired bootstrap "
+            "over problems; reference time / pipeline time; at equal length over the "
+            "problems the pipeline returned a path for):\n"
+        )
+        out.append(
+            markdown_table(
+                ["Level", "Comparison", "Pipeline", "Reference", "Speedup", "Reference reached"],
+                fair_speedup_rows(speedups, crossovers),
+            )
+        )
     rows = [
         [
             r["level"],
