@@ -354,7 +354,7 @@ def level_folder(level, seed):
 
 
 def level_file(name):
-    """A rule input: the file ``name`` of the level's motion-study files."""
+    """The file ``name`` of the level's motion-study files, as an input function."""
     return lambda wc: f"{level_folder(wc.level, wc.seed)}/{name}"
 
 
