@@ -32,28 +32,29 @@ def crossover_statement(crossovers: pd.DataFrame) -> str:
     lines = []
     for role, what in (("metric", "learned metric"), ("predictor", "cost predictor")):
         sub = crossovers[crossovers["role"] == role]
-        both = sub[sub["beats_rrtconnect"] & sub["beats_fullscan"]]
-        rrt = sub[sub["beats_rrtconnect"]]
-        if len(both):
-            r = both.iloc[0]
-            lines.append(
-                f"* The best {what} beats both RRTConnect from scratch and the full scan "
-                f"first at level `{r['level']}` ({method_label(r['selector'])}: "
-                f"{_speedup(r, 'vs_rrtconnect')} against RRTConnect, "
-                f"{_speedup(r, 'vs_fullscan')} against the full scan)."
-            )
-        elif len(rrt):
+        rrt = sub[sub["beats_rrtconnect"].astype(bool)]
+        scan = sub[sub["beats_fullscan"].astype(bool)]
+        if len(rrt):
             r = rrt.iloc[0]
-            lines.append(
+            first = (
                 f"* The best {what} beats RRTConnect from scratch first at level "
                 f"`{r['level']}` ({method_label(r['selector'])}, "
-                f"{_speedup(r, 'vs_rrtconnect')}), but at no level the full scan."
+                f"{_speedup(r, 'vs_rrtconnect')})"
             )
         else:
-            lines.append(
+            first = (
                 f"* At no level does the best {what} beat RRTConnect from scratch (the "
-                "whole interval of the speedup above 1)."
+                "whole interval of the speedup above 1)"
             )
+        if len(scan):
+            r = scan.iloc[0]
+            second = (
+                f"; it beats the full scan's pipeline first at level `{r['level']}` "
+                f"({method_label(r['selector'])}, {_speedup(r, 'vs_fullscan')})."
+            )
+        else:
+            second = ", and at no level the full scan's pipeline with the same fallback."
+        lines.append(first + second)
     return "\n".join(lines)
 
 
