@@ -81,3 +81,11 @@ def test_no_tracker_numbers_in_the_project_words():
             if pattern.search(line):
                 hits.append(f"{name}:{i}: {line.strip()}")
     assert not hits, "\n".join(hits)
+
+
+def test_no_package_module_imports_the_config_validator():
+    """A job's code inputs are the import closure of its modules: the validator stays out, so
+    that editing a config check (or what it imports) reruns no job."""
+    for module in codebase.all_modules():
+        if module != "primsel.config_checks":
+            assert "primsel.config_checks" not in codebase.closure(module), module

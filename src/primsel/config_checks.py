@@ -20,11 +20,6 @@ class ConfigError(ValueError):
     """An invalid configuration value (the message names the key)."""
 
 
-#: Motion sweep parameters taking integers (primsel.extensions.adaptation_sweep uses the
-#: same tuple).
-MOTION_INTEGER_PARAMS = ("max_rounds", "taper", "merge_gap", "n_trials", "edges_per_problem")
-
-
 def unknown(path: str, allowed, what: str = "key") -> str:
     """The message for a name that is not allowed, with the close matches to it.
 
@@ -358,6 +353,10 @@ def check_motion_sweeps(sweeps: dict, motion: dict, synthetic_sweeps: dict) -> N
     synthetic_sweeps : dict
         ``sweeps`` of the config (the names are shared with it).
     """
+    # imported here: the sweep's own module owns the tuple, and the validator stays out of
+    # the pipeline's imports (a job's code inputs)
+    from primsel.extensions.adaptation_sweep import INTEGER_PARAMS
+
     pools = motion["pools"]
     for name, sweep in sweeps.items():
         key = f"motion_sweeps.{name}"
@@ -380,7 +379,7 @@ def check_motion_sweeps(sweeps: dict, motion: dict, synthetic_sweeps: dict) -> N
                 f"(every cell would have the same costs); its adaptation reads "
                 f"{', '.join(ADAPT_KEYS[domain])}"
             )
-        if param in MOTION_INTEGER_PARAMS and any(float(v) != int(v) for v in values):
+        if param in INTEGER_PARAMS and any(float(v) != int(v) for v in values):
             raise ConfigError(f"{key}.values: {param} takes integers, got {values}")
         low = {"n_trials": 1, "edges_per_problem": 1, "length_cap": 1}.get(param, 0)
         if any(v < low for v in values):

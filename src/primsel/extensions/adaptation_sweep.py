@@ -23,7 +23,6 @@ import logging
 
 import numpy as np
 
-from primsel.config_checks import MOTION_INTEGER_PARAMS
 from primsel.motion.costs import assemble_data, cost_pairs, cost_shard, cost_timing_summary
 from primsel.motion.domain import MotionDomain, as_domain
 from primsel.motion.study import pool_problems
@@ -32,7 +31,8 @@ log = logging.getLogger(__name__)
 
 ADAPT_PARAMS = ("max_rounds", "sigma_deg", "taper", "merge_gap", "length_cap")
 MOTION_SWEEPABLE = (*ADAPT_PARAMS, "n_trials", "edges_per_problem")
-INTEGER_PARAMS = MOTION_INTEGER_PARAMS
+#: Sweep parameters taking integers (the config checks refuse other values for them).
+INTEGER_PARAMS = ("max_rounds", "taper", "merge_gap", "n_trials", "edges_per_problem")
 
 
 def motion_cell_setup(
