@@ -271,7 +271,7 @@ difficulty:
     # learners and Table III baselines, at motion.pools and motion.adapt.n_trials): only its
     # online comparison runs. library_candidates: a level's own count of candidates planned
     # (default: pools'). The long arms' straight path is almost never free (few repeated
-    # paths) and PRM* solves about 9 in 10 of their candidates, so they need fewer.
+    # paths) and PRM* solves most of their candidates, so they need fewer.
     paper:   {n_links: 4,  min_obstacles: 1,  max_obstacles: 8,  clutter: 0.0, main_study: true}
     links7:  {n_links: 7,  min_obstacles: 4,  max_obstacles: 12, clutter: 0.0, library_candidates: 130}
     links10: {n_links: 10, min_obstacles: 12, max_obstacles: 20, clutter: 0.5, library_candidates: 150}
