@@ -297,15 +297,18 @@ def plot_difficulty(methods: pd.DataFrame, losses: pd.DataFrame, level: float, p
         mean = sub["mean_s"].to_numpy(dtype=float)
         yerr = [mean - sub["mean_s_lo"].to_numpy(), sub["mean_s_hi"].to_numpy() - mean]
         color = plt.get_cmap("tab10")(i)
-        ax_time.errorbar(x, mean, yerr=yerr, marker="o", capsize=3, label=label, color=color)
-        for xi, yi, ok in zip(x, mean, sub["success"], strict=True):
+        # dodged sideways: the pipelines often share RRTConnect's time, and would hide it
+        xs = x + 0.04 * (i - (len(lines) - 1) / 2)
+        ax_time.errorbar(xs, mean, yerr=yerr, marker="o", capsize=3, label=label, color=color)
+        for xi, yi, ok in zip(xs, mean, sub["success"], strict=True):
             if yi == yi:
                 ax_time.annotate(
                     f"{ok:.0%}",
                     (xi, yi),
                     fontsize=6,
                     color=color,
-                    xytext=(4, 2),
+                    # stacked by line, so that equal times keep readable labels
+                    xytext=(5, 7 * (i - (len(lines) - 1) / 2)),
                     textcoords="offset points",
                 )
     ax_time.set_yscale("log")
