@@ -179,10 +179,9 @@ def plans_the_study_candidates(
 
     The candidates are drawn from the seed, the pool sizes and the obstacle distribution,
     and planned with the arm and ``motion.planning``; a level shares the study's seed and
-    planning settings by construction. So when its domain
-    (:func:`same_domain`) and its candidate count equal the
-    study's, its planning shards would be the study's bit for bit, and the workflow builds
-    its library from the study's shards.
+    planning settings by construction. So when its domain (:func:`same_domain`) and its
+    candidate count equal the study's, its planning shards would be the study's bit for
+    bit, and the workflow builds its library from the study's shards.
 
     Parameters
     ----------
