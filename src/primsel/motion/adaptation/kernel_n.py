@@ -22,32 +22,15 @@ this module's outcomes equal that kernel's (tested).
 from __future__ import annotations
 
 import math
-import time
 
 import numba
 import numpy as np
 
 from primsel.motion.adaptation.batch import CHUNK, batch_collide_n, batch_workspace_n
-from primsel.motion.adaptation.kernel import TRIAL_BLOCK
-from primsel.motion.adaptation.packing import ObstacleTables
+from primsel.motion.adaptation.kernel import TRIAL_BLOCK, _now, _tables_of
 from primsel.motion.certify import path_certified
 from primsel.motion.collision import config_collides_q, n_steps_q
 from primsel.motion.rng import normal_pair, trial_key
-
-
-@numba.njit(cache=True)
-def _now():
-    with numba.objmode(t="float64"):
-        t = time.perf_counter()
-    return t
-
-
-@numba.njit(cache=True, inline="always")
-def _tables_of(tables, i):
-    """The obstacle tables of problem i of stacked tables."""
-    return ObstacleTables(
-        tables.cx[i], tables.cy[i], tables.r2[i], tables.link_obs[i], tables.link_cnt[i]
-    )
 
 
 @numba.njit(cache=True, inline="always")
