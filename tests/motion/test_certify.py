@@ -17,6 +17,7 @@ from primsel.motion.certify import (
     certify_path_report,
     config_clearance,
     motion_certified,
+    path_certified,
     path_is_certified,
 )
 from primsel.motion.collision import motion_collides, obstacle_tables, path_is_free
@@ -210,6 +211,33 @@ def test_degenerate_and_symmetric_cases(arm, problems):
         path_is_certified(path[:1], arm.lengths, problems[0].centres, problems[0].radii)
     with pytest.raises(ValueError):
         path_is_certified(path, arm.lengths[:3], problems[0].centres, problems[0].radii)
+
+
+def test_path_certificate_is_the_segments_certificates(arm, problems):
+    """The path check (each waypoint evaluated once) answers what the segment checks answer
+    one by one, on random walks of which some are certified and some are not; a certified
+    walk is free under the sampled oracle."""
+    rng = np.random.default_rng(4)
+    verdicts = []
+    for problem in sorted(problems, key=lambda p: -p.n_obstacles)[:3]:
+        tables = _tables(arm, problem)
+        for _ in range(25):
+            path = np.cumsum(rng.uniform(-0.25, 0.25, (6, 4)), axis=0) + rng.uniform(
+                -np.pi, np.pi, 4
+            )
+            by_segment = all(
+                motion_certified(a, b, *tables) for a, b in zip(path[:-1], path[1:], strict=True)
+            )
+            assert path_certified(path, *tables) == by_segment
+            if by_segment:
+                assert all(
+                    oracle_motion_clearance(a, b, arm.lengths, problem.centres, problem.radii) > 0
+                    for a, b in zip(path[:-1], path[1:], strict=True)
+                )
+            verdicts.append(by_segment)
+        one = path[:1]
+        assert path_certified(one, *tables) == motion_certified(one[0], one[0], *tables)
+    assert 10 <= sum(verdicts) <= len(verdicts) - 10  # both answers occur
 
 
 def test_planned_paths_are_certified_and_oracle_free(arm):

@@ -251,8 +251,48 @@ def motion_certified(a, b, lengths, cx, cy, r2, link_obs, link_cnt):
 
 
 @numba.njit(cache=True)
+def _advance_from(a, b, da, lengths, cx, cy, r2, link_obs, link_cnt, rate, dk, q):
+    """:func:`_advance` from a to b when both ends' clearances are known to exceed
+    :data:`MIN_CLEARANCE` and ``da`` holds a's per-link clearances: the same steps (the
+    first advancement point, s = 0, is a itself), without evaluating a and b again."""
+    n = lengths.shape[0]
+    for k in range(n):
+        w = 0.0
+        reach = 0.0
+        for i in range(k, -1, -1):
+            reach += lengths[i]
+            w += abs(b[i] - a[i]) * reach
+        rate[k] = w
+    s = 0.0
+    steps = 0
+    d = da
+    while True:
+        if steps > 0:
+            for i in range(n):
+                q[i] = a[i] + s * (b[i] - a[i])
+            if not link_clearances(q, lengths, cx, cy, r2, link_obs, link_cnt, dk) > MIN_CLEARANCE:
+                return -1
+            d = dk
+        ds = math.inf
+        for k in range(n):
+            if rate[k] > 0.0 and d[k] < NO_OBSTACLE:
+                ds = min(ds, d[k] / rate[k])
+        s += ds
+        steps += 1
+        if s >= 1.0:
+            return steps
+        if steps >= MAX_STEPS:
+            return -1
+
+
+@numba.njit(cache=True)
 def path_certified(path, lengths, cx, cy, r2, link_obs, link_cnt):
     """True when every segment of the waypoint path is certified (:func:`motion_certified`).
+
+    The answer of :func:`motion_certified` segment by segment, computed once per waypoint:
+    each waypoint's clearance is evaluated once (not once for each of its two segments),
+    and the advancement of a segment starts from its end's stored clearances (the
+    advancement's first point is that end itself, so the steps are the same).
 
     Parameters
     ----------
@@ -268,11 +308,33 @@ def path_certified(path, lengths, cx, cy, r2, link_obs, link_cnt):
     bool
         Whether all m - 1 segments are certified.
     """
-    if path.shape[0] == 1:
-        return motion_certified(path[0], path[0], lengths, cx, cy, r2, link_obs, link_cnt)
+    n = lengths.shape[0]
+    d_prev = np.empty(n)
+    d_next = np.empty(n)
+    rate = np.empty(n)
+    dk = np.empty(n)
+    q = np.empty(n)
+    if (
+        not link_clearances(path[0], lengths, cx, cy, r2, link_obs, link_cnt, d_prev)
+        > MIN_CLEARANCE
+    ):
+        return False
     for i in range(path.shape[0] - 1):
-        if not motion_certified(path[i], path[i + 1], lengths, cx, cy, r2, link_obs, link_cnt):
+        a = path[i]
+        b = path[i + 1]
+        if not link_clearances(b, lengths, cx, cy, r2, link_obs, link_cnt, d_next) > MIN_CLEARANCE:
             return False
+        if _ordered(a, b):
+            steps = _advance_from(
+                a, b, d_prev, lengths, cx, cy, r2, link_obs, link_cnt, rate, dk, q
+            )
+        else:
+            steps = _advance_from(
+                b, a, d_next, lengths, cx, cy, r2, link_obs, link_cnt, rate, dk, q
+            )
+        if steps < 0:
+            return False
+        d_prev, d_next = d_next, d_prev
     return True
 
 
