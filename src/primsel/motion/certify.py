@@ -149,10 +149,12 @@ def config_clearance(q, lengths, cx, cy, r2, link_obs, link_cnt):
 
 
 @numba.njit(cache=True)
-def _advance(a, b, lengths, cx, cy, r2, link_obs, link_cnt, rate, dk, q):
-    """Conservative advancement from a to b (see the module docstring); work arrays
-    ``rate``, ``dk``, ``q`` of length n. Returns the number of steps, or -1 when the motion
-    is not certified."""
+def _advance(a, b, da, lengths, cx, cy, r2, link_obs, link_cnt, rate, dk, q):
+    """Conservative advancement from a to b (see the module docstring), once both ends'
+    clearances are known to exceed :data:`MIN_CLEARANCE`; ``da`` holds a's per-link
+    clearances (the advancement's first point, s = 0, is a itself). Work arrays ``rate``,
+    ``dk``, ``q`` of length n (``dk`` may be ``da``). Returns the number of steps, or -1
+    when the motion is not certified."""
     n = lengths.shape[0]
     # rate[k] = W_k = sum_{i <= k} |b_i - a_i| (L_i + ... + L_k)
     for k in range(n):
@@ -162,22 +164,23 @@ def _advance(a, b, lengths, cx, cy, r2, link_obs, link_cnt, rate, dk, q):
             reach += lengths[i]
             w += abs(b[i] - a[i]) * reach
         rate[k] = w
-    if not link_clearances(b, lengths, cx, cy, r2, link_obs, link_cnt, dk) > MIN_CLEARANCE:
-        return -1
     s = 0.0
     steps = 0
+    d = da
     while True:
-        for i in range(n):
-            q[i] = a[i] + s * (b[i] - a[i])
-        if not link_clearances(q, lengths, cx, cy, r2, link_obs, link_cnt, dk) > MIN_CLEARANCE:
-            return -1
+        if steps > 0:
+            for i in range(n):
+                q[i] = a[i] + s * (b[i] - a[i])
+            if not link_clearances(q, lengths, cx, cy, r2, link_obs, link_cnt, dk) > MIN_CLEARANCE:
+                return -1
+            d = dk
         ds = math.inf
         for k in range(n):
-            if rate[k] > 0.0 and dk[k] < NO_OBSTACLE:
-                ds = min(ds, dk[k] / rate[k])
+            if rate[k] > 0.0 and d[k] < NO_OBSTACLE:
+                ds = min(ds, d[k] / rate[k])
         s += ds
         steps += 1
-        if s >= 1.0:  # [s_prev, 1] is covered by the last step; b was checked above
+        if s >= 1.0:
             return steps
         if steps >= MAX_STEPS:
             return -1
@@ -217,9 +220,13 @@ def motion_steps(a, b, lengths, cx, cy, r2, link_obs, link_cnt):
     rate = np.empty(n)
     dk = np.empty(n)
     q = np.empty(n)
-    if _ordered(a, b):
-        return _advance(a, b, lengths, cx, cy, r2, link_obs, link_cnt, rate, dk, q)
-    return _advance(b, a, lengths, cx, cy, r2, link_obs, link_cnt, rate, dk, q)
+    if not _ordered(a, b):
+        a, b = b, a
+    if not link_clearances(b, lengths, cx, cy, r2, link_obs, link_cnt, dk) > MIN_CLEARANCE:
+        return -1
+    if not link_clearances(a, lengths, cx, cy, r2, link_obs, link_cnt, dk) > MIN_CLEARANCE:
+        return -1
+    return _advance(a, b, dk, lengths, cx, cy, r2, link_obs, link_cnt, rate, dk, q)
 
 
 @numba.njit(cache=True)
@@ -248,41 +255,6 @@ def motion_certified(a, b, lengths, cx, cy, r2, link_obs, link_cnt):
         from every disc (hence collision-free).
     """
     return motion_steps(a, b, lengths, cx, cy, r2, link_obs, link_cnt) >= 0
-
-
-@numba.njit(cache=True)
-def _advance_from(a, b, da, lengths, cx, cy, r2, link_obs, link_cnt, rate, dk, q):
-    """:func:`_advance` from a to b when both ends' clearances are known to exceed
-    :data:`MIN_CLEARANCE` and ``da`` holds a's per-link clearances: the same steps (the
-    first advancement point, s = 0, is a itself), without evaluating a and b again."""
-    n = lengths.shape[0]
-    for k in range(n):
-        w = 0.0
-        reach = 0.0
-        for i in range(k, -1, -1):
-            reach += lengths[i]
-            w += abs(b[i] - a[i]) * reach
-        rate[k] = w
-    s = 0.0
-    steps = 0
-    d = da
-    while True:
-        if steps > 0:
-            for i in range(n):
-                q[i] = a[i] + s * (b[i] - a[i])
-            if not link_clearances(q, lengths, cx, cy, r2, link_obs, link_cnt, dk) > MIN_CLEARANCE:
-                return -1
-            d = dk
-        ds = math.inf
-        for k in range(n):
-            if rate[k] > 0.0 and d[k] < NO_OBSTACLE:
-                ds = min(ds, d[k] / rate[k])
-        s += ds
-        steps += 1
-        if s >= 1.0:
-            return steps
-        if steps >= MAX_STEPS:
-            return -1
 
 
 @numba.njit(cache=True)
@@ -325,13 +297,9 @@ def path_certified(path, lengths, cx, cy, r2, link_obs, link_cnt):
         if not link_clearances(b, lengths, cx, cy, r2, link_obs, link_cnt, d_next) > MIN_CLEARANCE:
             return False
         if _ordered(a, b):
-            steps = _advance_from(
-                a, b, d_prev, lengths, cx, cy, r2, link_obs, link_cnt, rate, dk, q
-            )
+            steps = _advance(a, b, d_prev, lengths, cx, cy, r2, link_obs, link_cnt, rate, dk, q)
         else:
-            steps = _advance_from(
-                b, a, d_next, lengths, cx, cy, r2, link_obs, link_cnt, rate, dk, q
-            )
+            steps = _advance(b, a, d_next, lengths, cx, cy, r2, link_obs, link_cnt, rate, dk, q)
         if steps < 0:
             return False
         d_prev, d_next = d_next, d_prev
