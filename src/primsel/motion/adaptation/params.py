@@ -10,10 +10,11 @@ import numpy as np
 from primsel.motion.geometry import sincos_np
 from primsel.motion.planning import DEFAULT_RESOLUTION
 
-#: Default round budget. It fits the study's run-time limit and is about 4x below the rounds
-#: a straightforward implementation performs in the paper's 0.1 s cutoff (docs/motion.md,
-#: "The round budget"; measured by :func:`primsel.motion.adaptation.adaptation_diagnostics`).
-DEFAULT_MAX_ROUNDS = 50
+#: Default round budget: the largest the study's default run affords within its run-time
+#: limit, below the about 200 rounds a straightforward implementation performs in the
+#: paper's 0.1 s cutoff (docs/motion.md, "The round budget"; the calibration is measured by
+#: :func:`primsel.motion.adaptation.adaptation_diagnostics`).
+DEFAULT_MAX_ROUNDS = 75
 
 
 @dataclass(frozen=True)
