@@ -164,7 +164,7 @@ sweeps:
 motion_sweeps:
   adapt_budget:
     param: max_rounds
-    values: [25, 50, 75, 100]   # below, at and above the default budget
+    values: [25, 50, 100]   # below and at the default budget (the paper's is about 200)
     n_train: 200
     n_test: 200
     learners: [random, euclidean, constant, kissme_local, lmnn_local, cost_ridge, cost_pairwise]
@@ -213,7 +213,7 @@ motion:
     sigma_deg: 5.0          # perturbation std per joint (paper: 5 degrees)
     taper: 20               # neighbours each side receiving a cosine-tapered displacement
     merge_gap: 20           # colliding ranges closer than this share one displacement
-    max_rounds: 75          # deterministic round budget per trial: the largest the default
+    max_rounds: 100         # deterministic round budget per trial: the largest the default
                             # run affords within 30 minutes on 2 cores (docs/motion.md, "The
                             # round budget"); the paper's 0.1 s is about 200 rounds of a
                             # straightforward implementation (the adaptation report calibrates

@@ -14,7 +14,7 @@ from primsel.motion.planning import DEFAULT_RESOLUTION
 #: limit, below the about 200 rounds a straightforward implementation performs in the
 #: paper's 0.1 s cutoff (docs/motion.md, "The round budget"; the calibration is measured by
 #: :func:`primsel.motion.adaptation.adaptation_diagnostics`).
-DEFAULT_MAX_ROUNDS = 75
+DEFAULT_MAX_ROUNDS = 100
 
 
 @dataclass(frozen=True)
