@@ -213,11 +213,12 @@ motion:
     sigma_deg: 5.0          # perturbation std per joint (paper: 5 degrees)
     taper: 20               # neighbours each side receiving a cosine-tapered displacement
     merge_gap: 20           # colliding ranges closer than this share one displacement
-    max_rounds: 100         # deterministic round budget per trial: the largest the default
-                            # run affords within 30 minutes on 2 cores (docs/motion.md, "The
-                            # round budget"); the paper's 0.1 s is about 200 rounds of a
-                            # straightforward implementation (the adaptation report calibrates
-                            # it; workflow/resources/motion_paper_budget.yaml runs the study so)
+    max_rounds: 100         # deterministic round budget per trial: the largest measured
+                            # budget whose default run stays within 30 minutes on 2 cores
+                            # (docs/motion.md, "The round budget"); the paper's 0.1 s is
+                            # about 200 rounds of a straightforward implementation (the
+                            # adaptation report calibrates it;
+                            # workflow/resources/motion_paper_budget.yaml runs the study so)
     length_cap: 4.0         # a trial whose dense path grows beyond this x its length fails
     time_limit_s: null      # opt-in wall-clock cutoff per trial (paper: 0.1 s); null = off
     n_trials: 100           # trials per (primitive, problem) pair: cost = failure rate

@@ -180,7 +180,7 @@ def _advance(a, b, da, lengths, cx, cy, r2, link_obs, link_cnt, rate, dk, q):
                 ds = min(ds, d[k] / rate[k])
         s += ds
         steps += 1
-        if s >= 1.0:
+        if s >= 1.0:  # [s_prev, 1] is covered by the last step; the caller checked b
             return steps
         if steps >= MAX_STEPS:
             return -1
