@@ -43,15 +43,35 @@ TRIAL_BLOCK = 64
 
 
 @numba.njit(cache=True)
-def _now():
+def wall_clock():
+    """The wall clock inside compiled code (the opt-in per-trial time limit reads it).
+
+    Returns
+    -------
+    float
+        ``time.perf_counter()`` in seconds.
+    """
     with numba.objmode(t="float64"):
         t = time.perf_counter()
     return t
 
 
 @numba.njit(cache=True, inline="always")
-def _tables_of(tables, i):
-    """The obstacle tables of problem i of stacked tables."""
+def tables_of(tables, i):
+    """The obstacle tables of problem i of stacked tables, inside compiled code.
+
+    Parameters
+    ----------
+    tables : ObstacleTables
+        Tables stacked over problems.
+    i : int
+        The problem's index along the leading axis.
+
+    Returns
+    -------
+    ObstacleTables
+        Views of problem i's tables (the compiled counterpart of ``ObstacleTables.of``).
+    """
     return ObstacleTables(
         tables.cx[i], tables.cy[i], tables.r2[i], tables.link_obs[i], tables.link_cnt[i]
     )
@@ -234,7 +254,7 @@ def _rounds(C, n, key, total, checks, ncol, work, lengths, tables, settings):
     _C, ks, col, dlo, dhi, ra, rb, Q, P, gap, hit = work
     nseg = n - 1
     taper = taper_w.shape[0] - 1
-    t0 = _now() if time_limit > 0 else 0.0
+    t0 = wall_clock() if time_limit > 0 else 0.0
     n0 = total
     cap = length_cap * n0
     checks = np.int64(checks)
@@ -303,7 +323,7 @@ def _rounds(C, n, key, total, checks, ncol, work, lengths, tables, settings):
         ncol += dn
         if ncol == 0:
             return True, r, checks, False, max_ratio
-        if time_limit > 0 and _now() - t0 > time_limit:
+        if time_limit > 0 and wall_clock() - t0 > time_limit:
             return False, r, checks, False, max_ratio
     return False, max_rounds, checks, False, max_ratio
 
@@ -369,7 +389,7 @@ def pairs_initially_free(pairs, paths, tables, lengths, resolution, free, endpoi
     dense = paths.dense
     offsets = paths.offsets
     for p in numba.prange(pair_prob.shape[0]):
-        tp = _tables_of(tables, pair_prob[p])
+        tp = tables_of(tables, pair_prob[p])
         off = offsets[pair_prim[p]]
         n = offsets[pair_prim[p] + 1] - off
         C = dense[off : off + n]
@@ -447,7 +467,7 @@ def run_trials(trials, pairs, paths, tables, lengths, seed_k, settings, out):
                 C[i, 1] = dense[off + i, 1]
                 C[i, 2] = dense[off + i, 2]
                 C[i, 3] = dense[off + i, 3]
-            tp = _tables_of(tables, pair_prob[p])
+            tp = tables_of(tables, pair_prob[p])
             if p != cached:  # the start, goal and first check are the same for every trial
                 cached = p
                 bad = _config_collides(C, 0, lengths, tp) or _config_collides(C, n - 1, lengths, tp)

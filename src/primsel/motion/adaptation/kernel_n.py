@@ -27,7 +27,7 @@ import numba
 import numpy as np
 
 from primsel.motion.adaptation.batch import CHUNK, batch_collide_n, batch_workspace_n
-from primsel.motion.adaptation.kernel import TRIAL_BLOCK, _now, _tables_of
+from primsel.motion.adaptation.kernel import TRIAL_BLOCK, tables_of, wall_clock
 from primsel.motion.certify import path_certified
 from primsel.motion.collision import config_collides_q, n_steps_q
 from primsel.motion.rng import normal_pair, trial_key
@@ -179,7 +179,7 @@ def _rounds(C, n, key, total, checks, ncol, work, lengths, tables, settings):
     nj = C.shape[1]
     nseg = n - 1
     taper = taper_w.shape[0] - 1
-    t0 = _now() if time_limit > 0 else 0.0
+    t0 = wall_clock() if time_limit > 0 else 0.0
     n0 = total
     cap = length_cap * n0
     checks = np.int64(checks)
@@ -240,7 +240,7 @@ def _rounds(C, n, key, total, checks, ncol, work, lengths, tables, settings):
         ncol += dn
         if ncol == 0:
             return True, r, checks, False, max_ratio
-        if time_limit > 0 and _now() - t0 > time_limit:
+        if time_limit > 0 and wall_clock() - t0 > time_limit:
             return False, r, checks, False, max_ratio
     return False, max_rounds, checks, False, max_ratio
 
@@ -309,7 +309,7 @@ def pairs_initially_free_n(pairs, paths, tables, lengths, resolution, free, endp
     offsets = paths.offsets
     nj = lengths.shape[0]
     for p in numba.prange(pair_prob.shape[0]):
-        tp = _tables_of(tables, pair_prob[p])
+        tp = tables_of(tables, pair_prob[p])
         off = offsets[pair_prim[p]]
         n = offsets[pair_prim[p] + 1] - off
         C = dense[off : off + n]
@@ -389,7 +389,7 @@ def run_trials_n(trials, pairs, paths, tables, lengths, seed_k, settings, out):
             for i in range(n):
                 for c in range(nj):
                     C[i, c] = dense[off + i, c]
-            tp = _tables_of(tables, pair_prob[p])
+            tp = tables_of(tables, pair_prob[p])
             if p != cached:  # the start, goal and first check are the same for every trial
                 cached = p
                 bad = _config_collides(C, 0, lengths, tp) or _config_collides(C, n - 1, lengths, tp)
