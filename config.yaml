@@ -203,9 +203,8 @@ motion:
                             # depends on the machine and its load
     time_limit_s: 1.0
     n_vertices: 8000        # roadmap size for termination: vertices: the calibrated equivalent
-                            # of the paper's 1 s (PRM* with the certified validator reached
-                            # 8,639 vertices in 1 s on average, 5,041-11,935, over 5 problems
-                            # on the 2-core reference machine: benchmarks/bench_planning.py)
+                            # of the paper's 1 s (docs/reading.md; benchmarks/bench_planning.py
+                            # measures the vertices PRM* reaches in 1 s on a machine)
     simplify: true          # OMPL vertex reduction + shortcutting, then the certified check
     shards: 4               # parallel planning jobs
   adapt:
@@ -213,11 +212,10 @@ motion:
     sigma_deg: 5.0          # perturbation std per joint (paper: 5 degrees)
     taper: 20               # neighbours each side receiving a cosine-tapered displacement
     merge_gap: 20           # colliding ranges closer than this share one displacement
-    max_rounds: 100         # deterministic round budget per trial: the largest measured
-                            # budget whose default run stays within 30 minutes on 2 cores
-                            # (docs/motion.md, "The round budget"); the paper's 0.1 s is
-                            # about 200 rounds of a straightforward implementation (the
-                            # adaptation report calibrates it;
+    max_rounds: 100         # deterministic round budget per trial, chosen for the default
+                            # run's time bound (docs/motion.md, "The round budget"); the
+                            # paper's 0.1 s is about 200 rounds of a straightforward
+                            # implementation (the adaptation report calibrates it;
                             # workflow/resources/motion_paper_budget.yaml runs the study so)
     length_cap: 4.0         # a trial whose dense path grows beyond this x its length fails
     time_limit_s: null      # opt-in wall-clock cutoff per trial (paper: 0.1 s); null = off

@@ -9,6 +9,7 @@ from primsel.motion.adaptation import (
     adaptation_diagnostics,
     failure_rates,
 )
+from primsel.motion.adaptation.arm_robot import DEFAULT_ROBOT
 from primsel.motion.adaptation.reference import densify_np, failure_rates_reference
 from primsel.motion.collision import densify, path_is_free
 from primsel.motion.problems import Problem
@@ -80,14 +81,16 @@ def test_adapt_once_returns_a_free_path_and_matches_failure_rates(straight_path,
             np.testing.assert_array_equal(path[-1], straight_path[-1])
 
 
-def test_kernel_equals_numpy_reference_exactly(tiny_library):
+def test_loop_equals_numpy_reference_exactly(tiny_library):
     paths, problems = tiny_library
     prob, prim = _all_pairs(len(problems), len(paths))
     params = AdaptParams(max_rounds=20)
     r1, s1 = failure_rates(
         paths, problems, prob, prim, n_trials=6, seed=3, params=params, return_trials=True
     )
-    r2, s2 = failure_rates_reference(paths, problems, prob, prim, n_trials=6, seed=3, params=params)
+    r2, s2 = failure_rates_reference(
+        paths, problems, prob, prim, robot=DEFAULT_ROBOT, n_trials=6, seed=3, params=params
+    )
     assert s1["n_colliding"] >= 5  # the comparison covers real adaptation work
     np.testing.assert_array_equal(r1, r2)
     np.testing.assert_array_equal(s1["colliding"], s2["colliding"])
@@ -103,11 +106,11 @@ def test_reference_densify_matches(tiny_library):
         np.testing.assert_array_equal(densify(p, 0.05), densify_np(p, 0.05))
 
 
-def test_reference_does_not_import_the_kernel():
+def test_reference_does_not_import_the_loop():
     deps = closure("primsel.motion.adaptation.reference")
     assert "primsel.motion.adaptation.params" in deps
-    assert "primsel.motion.adaptation.kernel" not in deps
-    assert "primsel.motion.adaptation.driver" not in deps
+    for compiled in ("loop", "batch", "arm_robot", "driver"):
+        assert f"primsel.motion.adaptation.{compiled}" not in deps
 
 
 def test_rates_do_not_depend_on_sharding_or_threads(tiny_library):

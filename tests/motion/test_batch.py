@@ -1,15 +1,16 @@
-"""The kernel's batch collision check decides exactly as the per-configuration check, and
-the trial kernel (workspace reuse, the first check shared by a pair's trials) reproduces the
+"""The arm's batch collision check decides exactly as the per-configuration check, and
+the trial loop (workspace reuse, the first check shared by a pair's trials) reproduces the
 numpy reference trial by trial."""
 
 import numpy as np
 
 from primsel.motion.adaptation import AdaptParams, failure_rates
+from primsel.motion.adaptation.arm_robot import DEFAULT_ROBOT
 from primsel.motion.adaptation.batch import CHUNK, CONTACT_BAND, batch_collide, batch_workspace
 from primsel.motion.adaptation.driver import pack_pairs
-from primsel.motion.adaptation.kernel import TRIAL_BLOCK, run_trials
+from primsel.motion.adaptation.loop import TRIAL_BLOCK, run_trials
 from primsel.motion.adaptation.packing import ObstacleTables, TrialOutcomes, Trials, TrialSettings
-from primsel.motion.adaptation.reference import adapt_trial_np, densify_np
+from primsel.motion.adaptation.reference import adapt_trial_np, collisions_np, densify_np
 from primsel.motion.arm import DEFAULT_ARM
 from primsel.motion.certify import path_certified
 from primsel.motion.collision import configs_collide, obstacle_tables
@@ -22,7 +23,8 @@ def _batch(q, problem):
     one = ObstacleTables.stack([problem], DEFAULT_ARM.lengths).of(0)
     m = q.shape[0]
     Q = np.ascontiguousarray(q.T)
-    P, gap, hit = batch_workspace(m)
+    P, gap = batch_workspace(m)
+    hit = np.empty(m, dtype=np.bool_)
     batch_collide(Q, m, DEFAULT_ARM.lengths, one, P, gap, hit)
     return hit
 
@@ -87,23 +89,25 @@ def test_trials_match_the_reference_in_any_order_and_across_blocks(tiny_library)
     assert cp.size == 3
     prob, prim = pi.ravel()[cp], pj.ravel()[cp]
     lengths = DEFAULT_ARM.lengths
-    tables, packed, pairs = pack_pairs(paths, problems, prob, prim, lengths, params.resolution)
+    robot = DEFAULT_ROBOT
+    tables, packed, pairs = pack_pairs(paths, problems, prob, prim, robot, params.resolution)
     n_trials = TRIAL_BLOCK + 5
     pair = np.repeat(np.arange(3), n_trials)
     trial = np.tile(np.arange(n_trials), 3)
     skey = seed_key(1, "blocks")
-    settings = TrialSettings.build(params, DEFAULT_ARM.joint_limit)
+    settings = TrialSettings.build(params, robot.lower, robot.upper)
     outs = []
     for order in (np.arange(pair.size), np.random.default_rng(0).permutation(pair.size)):
         out = TrialOutcomes.empty(pair.size)
         items = Trials(pair[order].astype(np.int64), trial[order].astype(np.int64))
-        run_trials(items, pairs, packed, tables, lengths, skey, settings, out)
+        run_trials(robot.kernel, items, pairs, packed, tables, skey, settings, out)
         back = np.empty_like(order)
         back[order] = np.arange(order.size)
         outs.append(TrialOutcomes(*(a[back] for a in out)))
     for a, b in zip(*outs, strict=True):
         np.testing.assert_array_equal(a, b)
     out = outs[0]
+    robot_limits = (robot.lower, robot.upper)
     for it in range(0, pair.size, 7):
         p, t = pair[it], trial[it]
         problem = problems[prob[p]]
@@ -111,7 +115,7 @@ def test_trials_match_the_reference_in_any_order_and_across_blocks(tiny_library)
         key = trial_key_np(skey, prob[p], prim[p], t)
         dense = densify_np(paths[prim[p]], params.resolution)
         ok, rounds, checks, cap, ratio, C = adapt_trial_np(
-            dense, key, lengths, tabs, params, DEFAULT_ARM.joint_limit
+            dense, key, lambda q, t=tabs: collisions_np(q, lengths, t), params, *robot_limits
         )
         got = (out.success[it], out.rounds[it], out.checks[it], out.cap_hit[it])
         assert got == (ok, rounds, checks, cap), (it, got)

@@ -1,11 +1,11 @@
 """Adaptation on the n-link arm.
 
-The compiled n-link kernel (:mod:`primsel.motion.adaptation.kernel_n`) against the plain
-numpy reference, trial by trial; its batch collision check against the exact
-per-configuration check (:func:`primsel.motion.collision.config_collides_q`), including
-near-grazing discs and coiled arms; on the paper's 4-link arm the n-link kernel against the
-4-link fast path; the draw rule of the n normals; the domain and the collision-count
-selectors for n links.
+The trial loop on an n-link arm (:class:`~primsel.motion.adaptation.arm_robot.PlanarArmKernel`)
+against the plain numpy reference, trial by trial; its batch collision check against the
+exact per-configuration check (:func:`primsel.motion.collision.config_collides_q`),
+including near-grazing discs and coiled arms; on the paper's 4-link arm the n-link batch
+check against the 4-link one, through the same loop; the draw rule of the n normals; the
+domain and the collision-count selectors for n links.
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ from primsel.extensions.collision_count import (
     count_invalid_states_q,
 )
 from primsel.motion.adaptation import AdaptParams, adapt_once, adaptation_diagnostics, failure_rates
+from primsel.motion.adaptation.arm_robot import arm_robot
 from primsel.motion.adaptation.batch import (
     CHUNK,
     CONTACT_BAND,
@@ -32,8 +33,7 @@ from primsel.motion.adaptation.batch import (
     batch_workspace_n,
 )
 from primsel.motion.adaptation.driver import pack_pairs
-from primsel.motion.adaptation.kernel import adapt_trial, pairs_initially_free, run_trials
-from primsel.motion.adaptation.kernel_n import adapt_trial_n, pairs_initially_free_n, run_trials_n
+from primsel.motion.adaptation.loop import adapt_trial, pairs_initially_free, run_trials
 from primsel.motion.adaptation.packing import ObstacleTables, TrialOutcomes, Trials, TrialSettings
 from primsel.motion.adaptation.reference import failure_rates_reference, perturbation_np
 from primsel.motion.arm import DEFAULT_ARM, Arm
@@ -109,12 +109,12 @@ def case7():
     return _case(7)
 
 
-# ---------------------------------------------------------------- kernel vs reference
+# ---------------------------------------------------------------- loop vs reference
 
 
-def test_kernel_equals_the_numpy_reference_trial_by_trial(case):
+def test_loop_equals_the_numpy_reference_trial_by_trial(case):
     arm, paths, problems, prob, prim = case
-    kw = {"n_trials": N_TRIALS, "seed": 3, "params": PARAMS, "arm": arm}
+    kw = {"n_trials": N_TRIALS, "seed": 3, "params": PARAMS, "robot": arm_robot(arm)}
     r1, s1 = failure_rates(paths, problems, prob, prim, return_trials=True, **kw)
     r2, s2 = failure_rates_reference(paths, problems, prob, prim, **kw)
     graded = s1["colliding"] & (r1 > 0) & (r1 < 1)
@@ -131,7 +131,7 @@ def test_kernel_equals_the_numpy_reference_trial_by_trial(case):
 
 def test_rates_do_not_depend_on_threads_or_sharding(case):
     arm, paths, problems, prob, prim = case
-    kw = {"n_trials": N_TRIALS, "params": PARAMS, "arm": arm}
+    kw = {"n_trials": N_TRIALS, "params": PARAMS, "robot": arm_robot(arm)}
     full, st = failure_rates(paths, problems, prob, prim, return_trials=True, **kw)
     assert np.any(st["colliding"] & (full > 0) & (full < 1))
     before = numba.get_num_threads()
@@ -154,7 +154,7 @@ def test_adapt_once_matches_failure_rates_and_returns_a_free_path(case7):
     arm, paths, problems, prob, prim = case7
     rates, st = failure_rates(
         paths, problems, prob, prim, n_trials=N_TRIALS, stream="online", params=PARAMS,
-        arm=arm, return_trials=True,
+        robot=arm_robot(arm), return_trials=True,
     )  # fmt: skip
     d = st["trials_detail"]
     p = int(np.flatnonzero(st["colliding"] & (rates > 0) & (rates < 1))[0])
@@ -163,7 +163,12 @@ def test_adapt_once_matches_failure_rates_and_returns_a_free_path(case7):
         t = int(d["trial"][it])
         ids = {"problem_id": int(prob[p]), "primitive_id": int(prim[p]), "trial": t}
         ok, path, rounds, checks = adapt_once(
-            paths[prim[p]], problems[prob[p]], stream="online", params=PARAMS, arm=arm, **ids
+            paths[prim[p]],
+            problems[prob[p]],
+            stream="online",
+            params=PARAMS,
+            robot=arm_robot(arm),
+            **ids,
         )
         assert (ok, rounds, checks) == (d["success"][it], d["rounds"][it], d["checks"][it])
         via = domain.adapt_once(
@@ -185,21 +190,22 @@ def test_adapt_once_matches_failure_rates_and_returns_a_free_path(case7):
 
 def test_paths_must_have_the_arms_joints(case7, straight_path):
     arm, paths, problems, _, _ = case7
+    robot = arm_robot(arm)
     with pytest.raises(ValueError, match=r"shape \(m, 7\)"):
-        failure_rates([straight_path], problems[:1], [0], [0], n_trials=2, arm=arm)
+        failure_rates([straight_path], problems[:1], [0], [0], n_trials=2, robot=robot)
     with pytest.raises(ValueError, match=r"shape \(m, 7\)"):
-        adapt_once(straight_path, problems[0], arm=arm)
+        adapt_once(straight_path, problems[0], robot=robot)
     with pytest.raises(ValueError, match=r"shape \(m, 4\)"):
         failure_rates(paths[:1], problems[:1], [0], [0], n_trials=2)
     with pytest.raises(ValueError, match=r"shape \(m, 7\)"):
-        failure_rates_reference([straight_path], problems[:1], [0], [0], n_trials=2, arm=arm)
+        failure_rates_reference([straight_path], problems[:1], [0], [0], n_trials=2, robot=robot)
 
 
 def test_diagnostics_run_on_a_seven_link_arm(case7):
     arm, paths, problems, prob, prim = case7
     d = adaptation_diagnostics(
         paths, problems, prob, prim, n_trials=4, params=AdaptParams(max_rounds=10),
-        budgets=(5, 10), reference_pairs=1, reference_trials=1, arm=arm,
+        budgets=(5, 10), reference_pairs=1, reference_trials=1, robot=arm_robot(arm),
     )  # fmt: skip
     assert d["n_colliding"] > 0
     assert sum(d["histogram"]["counts"]) == d["n_colliding"]
@@ -233,7 +239,8 @@ def _batch_n(q, problem, lengths):
     tables = ObstacleTables.stack([problem], lengths).of(0)
     m = q.shape[0]
     Q = np.ascontiguousarray(q.T)
-    P, acc, gap, hit = batch_workspace_n(lengths.shape[0], m)
+    P, acc, gap = batch_workspace_n(lengths.shape[0], m)
+    hit = np.empty(m, dtype=np.bool_)
     batch_collide_n(Q, m, lengths, tables, P, acc, gap, hit)
     return hit
 
@@ -294,28 +301,32 @@ def test_the_n_link_batch_equals_the_four_link_batch():
         q = _configs(g, 300, 4)
         tables = ObstacleTables.stack([problem], lengths).of(0)
         Q = np.ascontiguousarray(q.T)
-        P, gap, hit = batch_workspace(q.shape[0])
+        P, gap = batch_workspace(q.shape[0])
+        hit = np.empty(q.shape[0], dtype=np.bool_)
         batch_collide(Q, q.shape[0], lengths, tables, P, gap, hit)
         np.testing.assert_array_equal(_batch_n(q, problem, lengths), hit)
 
 
-# ---------------------------------------------------------------- 4 links: generic = fast
+# ---------------------------------------------------------------- 4 links: both batches
 
 
-def test_the_n_link_kernel_equals_the_four_link_kernel(tiny_library):
+def test_both_batch_checks_give_the_same_trials_on_four_links(tiny_library):
+    """The loop with the n-link batch check and with the 4-link one: the same first checks,
+    trials, rounds, checks and final control points."""
     paths, problems = tiny_library
     params = AdaptParams(max_rounds=15)
-    lengths = DEFAULT_ARM.lengths
     prob, prim = _all_pairs(len(problems), len(paths))
-    tables, packed, pairs = pack_pairs(paths, problems, prob, prim, lengths, params.resolution)
+    four, generic = arm_robot(DEFAULT_ARM), arm_robot(DEFAULT_ARM, four_link_batch=False)
+    assert type(four.kernel) is not type(generic.kernel)
+    tables, packed, pairs = pack_pairs(paths, problems, prob, prim, four, params.resolution)
     firsts = []
-    for kern in (pairs_initially_free, pairs_initially_free_n):
+    for robot in (four, generic):
         free, bad, chk = (
             np.zeros(prob.size, bool),
             np.zeros(prob.size, bool),
             np.zeros(prob.size, np.int64),
         )
-        kern(pairs, packed, tables, lengths, params.resolution, free, bad, chk)
+        pairs_initially_free(robot.kernel, pairs, packed, tables, params.resolution, free, bad, chk)
         firsts.append((free, bad, chk))
     for a, b in zip(*firsts, strict=True):
         np.testing.assert_array_equal(a, b)
@@ -324,25 +335,24 @@ def test_the_n_link_kernel_equals_the_four_link_kernel(tiny_library):
     items = Trials(
         np.repeat(cp, 6).astype(np.int64), np.tile(np.arange(6, dtype=np.int64), cp.size)
     )
-    settings = TrialSettings.build(params, DEFAULT_ARM.joint_limit)
+    settings = TrialSettings.build(params, four.lower, four.upper)
     skey = seed_key(2, "fast-vs-generic")
     outs = []
-    for kern in (run_trials, run_trials_n):
+    for robot in (four, generic):
         out = TrialOutcomes.empty(items.pair.size)
-        kern(items, pairs, packed, tables, lengths, skey, settings, out)
+        run_trials(robot.kernel, items, pairs, packed, tables, skey, settings, out)
         outs.append(out)
     for name, a, b in zip(TrialOutcomes._fields, *outs, strict=True):
         np.testing.assert_array_equal(a, b, err_msg=name)
     assert outs[0].success.any() and not outs[0].success.all()
     # one trial on its own: the same trial, rounds, checks and final control points
     p = int(cp[0])
-    problem = problems[prob[p]]
-    one = ObstacleTables.stack([problem], lengths).of(0)
+    one = ObstacleTables.stack([problems[prob[p]]], DEFAULT_ARM.lengths).of(0)
     key = np.uint64(trial_key(skey, np.uint64(prob[p]), np.uint64(prim[p]), np.uint64(1)))
     dense = densify(paths[prim[p]], params.resolution)
     C4, Cn = dense.copy(), dense.copy()
-    assert adapt_trial(C4, key, lengths, one, settings) == adapt_trial_n(
-        Cn, key, lengths, one, settings
+    assert adapt_trial(four.kernel, one, C4, key, settings) == adapt_trial(
+        generic.kernel, one, Cn, key, settings
     )
     np.testing.assert_array_equal(C4, Cn)
 

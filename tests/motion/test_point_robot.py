@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from primsel.motion.adaptation.reference import failure_rates_reference
 from primsel.motion.domain import MotionDomain, make_domain
 from primsel.motion.planning import plan
 from primsel.motion.point_robot import (
@@ -130,14 +131,40 @@ def test_failure_rates_adapt_colliding_paths_and_agree_with_adapt_once(point, wa
         s, dense, rounds, _ = point.adapt_once(straight, wall, trial=t, **pair)
         ok.append(s)
         np.testing.assert_array_equal(dense[[0, -1]], straight)
-        if s:
-            assert rounds >= 1 and sampled_clearance(dense, wall) >= -1e-12
+        if s:  # success is decided at e: no point of the dense path lies in the disc
+            assert rounds >= 1 and not segments_hit(dense, dense, wall.centres, wall.radii).any()
+            assert np.abs(np.diff(dense, axis=0)).max() <= params.resolution + 1e-12
     assert rates[1] == pytest.approx(1 - np.mean(ok))
+    # a success is also certified by the exact segment test, or counted as not
+    n_certified = st["successes"][1] - st["uncertified_successes"][1]
+    assert 0 <= n_certified <= st["successes"][1]
     covered = Problem(np.array([[1.0, 0.0]]), np.array([0.1]))  # the goal inside a disc
     r, st = point.failure_rates(
         [around], [covered], [0], [0], n_trials=3, seed=0, stream="s", params=params
     )
     assert r.tolist() == [1.0] and st["endpoint_collisions"].tolist() == [True]
+
+
+def test_the_trial_loop_with_the_points_checks_equals_the_numpy_reference(point):
+    """The compiled loop on the point robot against the numpy reference with the point's own
+    numpy check (segments_hit): every trial's outcome, rounds and checks."""
+    problems = point.sample_many(2, "loop-vs-reference", range(8))
+    straight = np.stack([point.start_q, point.goal_q])
+    bent = np.array([point.start_q, [0.0, 0.6], point.goal_q])
+    paths = [straight, bent]
+    prob, prim = np.repeat(np.arange(8), 2), np.tile(np.arange(2), 8)
+    params = PointAdaptParams(sigma=0.08, max_rounds=20)
+    robot = point.robot()
+    r1, s1 = point.failure_rates(
+        paths, problems, prob, prim, n_trials=10, seed=4, stream="s", params=params
+    )
+    r2, s2 = failure_rates_reference(
+        paths, problems, prob, prim, robot=robot, n_trials=10, seed=4, stream="s", params=params
+    )
+    assert s1["n_colliding"] >= 4 and np.any((r1 > 0) & (r1 < 1))
+    np.testing.assert_array_equal(r1, r2)
+    np.testing.assert_array_equal(s1["mean_checks"], s2["mean_checks"])
+    np.testing.assert_array_equal(s1["mean_rounds"], s2["mean_rounds"])
 
 
 def test_registry_packing_and_config(point):

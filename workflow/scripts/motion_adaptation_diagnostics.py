@@ -3,6 +3,7 @@
 import numpy as np
 
 from primsel.io import load_npz, write_json
+from primsel.motion.adaptation.arm_robot import arm_robot
 from primsel.motion.adaptation.calibration import adaptation_diagnostics, split_timings
 from primsel.motion.domain import make_domain
 from primsel.motion.planar_arm import arm_of
@@ -38,7 +39,7 @@ diag = adaptation_diagnostics(
     caps=tuple(p.report["caps"]),
     paper_cutoff_s=p.nominal_adapt_s,
     full_study_pairs=p.n_full_pairs,
-    arm=arm,
+    robot=arm_robot(arm),
 )
 rates, timing = split_timings(diag)
 write_json(snakemake.output.data, rates)

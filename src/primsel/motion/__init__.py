@@ -16,9 +16,10 @@ collision             the arm's compiled (numba) collision checks: configuration
                       densified paths
 problems              disc problems, keyed sampler, grid features, .npz packing
 planning              OMPL PRM* library planning with an exact motion validator
-adaptation            package: the compiled adaptation kernel (failure_rates, adapt_once),
-                      its numpy reference (test oracle) and diagnostics (budget calibration)
-point_adaptation      the point robot's geometry and perturbation trials
+adaptation            package: the one trial loop (failure_rates, adapt_once), the seam a
+                      robot supplies its checks through, the planar arm's checks, the numpy
+                      reference (test oracle) and diagnostics (budget calibration)
+point_checks          the point robot's exact checks, in numpy and for the trial loop
 rng                   counter-based random numbers identical in numba and numpy
 
 Submodules are imported lazily by the caller (``from primsel.motion.adaptation import ...``)

@@ -7,8 +7,8 @@ features and packing :mod:`primsel.motion.problems`', adaptation
 distribution, optional ``clutter``, and feature grid).
 
 The paper's arm has 4 links; the domain plans, verifies, samples, computes features and
-adapts (``failure_rates``, ``adapt_once``: the 4-link kernel or the n-link one,
-:mod:`primsel.motion.adaptation.driver`) for an arm of any n >= 2 links, and :func:`arm_of`
+adapts (``failure_rates``, ``adapt_once``: the trial loop on the arm's robot,
+:mod:`primsel.motion.adaptation.arm_robot`) for an arm of any n >= 2 links, and :func:`arm_of`
 hands the arm of any n to the arm-only extensions (the collision-count selectors, the
 adaptation diagnostics); it refuses every other domain.
 """
@@ -21,8 +21,10 @@ from typing import ClassVar
 
 import numpy as np
 
-from primsel.motion.adaptation.driver import adapt_once, failure_rates
+from primsel.motion.adaptation.arm_robot import arm_robot
+from primsel.motion.adaptation.driver import LoopAdaptation
 from primsel.motion.adaptation.params import DEFAULT_PARAMS, AdaptParams
+from primsel.motion.adaptation.seam import LoopRobot
 from primsel.motion.arm import DEFAULT_ARM, Arm
 from primsel.motion.problems import (
     DiscProblemDomain,
@@ -147,7 +149,7 @@ def make_adapt_params(adapt_cfg: Mapping) -> AdaptParams:
 
 
 @dataclass(frozen=True)
-class PlanarArmDomain(DiscProblemDomain):
+class PlanarArmDomain(LoopAdaptation, DiscProblemDomain):
     """The planar arm as a :class:`~primsel.motion.domain.MotionDomain`.
 
     Parameters
@@ -336,98 +338,9 @@ class PlanarArmDomain(DiscProblemDomain):
         """
         return DEFAULT_PARAMS if adapt_cfg is None else make_adapt_params(adapt_cfg)
 
-    def failure_rates(
-        self,
-        paths,
-        problems,
-        pair_problem_ids,
-        pair_primitive_ids,
-        *,
-        n_trials,
-        seed,
-        stream,
-        params,
-    ):
-        """The compiled kernel, :func:`primsel.motion.adaptation.driver.failure_rates`.
-
-        Parameters
-        ----------
-        paths : sequence of numpy.ndarray or None
-            The library's paths.
-        problems : sequence of Problem
-            The problems.
-        pair_problem_ids, pair_primitive_ids : numpy.ndarray
-            The pairs.
-        n_trials : int
-            Trials per pair.
-        seed : int
-            Seed of the random numbers.
-        stream : str
-            Name of the random stream.
-        params : AdaptParams
-            The adaptation parameters.
-
-        Returns
-        -------
-        (numpy.ndarray, dict)
-            Rates and stats, see :meth:`primsel.motion.domain.MotionDomain.failure_rates`.
-
-        Raises
-        ------
-        ValueError
-            For invalid pairs or paths, e.g. a path without the arm's number of joints.
-        """
-        return failure_rates(
-            paths,
-            problems,
-            pair_problem_ids,
-            pair_primitive_ids,
-            n_trials=n_trials,
-            seed=seed,
-            stream=stream,
-            params=params,
-            arm=self.arm,
-        )
-
-    def adapt_once(self, path, problem, *, seed, stream, problem_id, primitive_id, trial, params):
-        """One trial, :func:`primsel.motion.adaptation.driver.adapt_once`.
-
-        Parameters
-        ----------
-        path : numpy.ndarray
-            Waypoint path (m, n), n the arm's links.
-        problem : Problem
-            The problem.
-        seed : int
-            Seed of the random numbers.
-        stream : str
-            Name of the random stream.
-        problem_id, primitive_id, trial : int
-            The ids that key the trial's random numbers.
-        params : AdaptParams
-            The adaptation parameters.
-
-        Returns
-        -------
-        (bool, numpy.ndarray, int, int)
-            Success, the adapted dense path, rounds, configuration checks.
-
-        Raises
-        ------
-        ValueError
-            For a path without the arm's number of joints.
-        """
-        return adapt_once(
-            path,
-            problem,
-            seed=seed,
-            stream=stream,
-            problem_id=problem_id,
-            primitive_id=primitive_id,
-            trial=trial,
-            params=params,
-            arm=self.arm,
-        )
+    def robot(self) -> LoopRobot:
+        """The arm as a robot of the trial loop (:mod:`primsel.motion.adaptation.arm_robot`)."""
+        return arm_robot(self.arm)
 
     # -------------------------------------------------------------- figure
 

@@ -9,43 +9,79 @@ Not from the paper: the smallest domain that exercises the seam of
   ``taper``).
 * Collision: a state collides when it lies strictly inside a disc; a straight segment
   collides when its distance to a centre is strictly below the radius (exact, no sampling,
-  so the resolution plays no part in checking). An obstacle containing the start or the
-  goal is redrawn by the sampler.
-* Adaptation (numpy, :func:`primsel.motion.point_adaptation.adapt_trial`): control points =
-  the path densified at ``resolution`` (at most e per coordinate between neighbours); each
-  round, every maximal run of colliding control segments gets one displacement
-  ``N(0, sigma^2 I_2)`` on its points plus a cosine taper over ``taper`` neighbours each
-  side (start and goal fixed, clipped to the square), then the control points are
-  densified again. A trial succeeds when no segment collides, fails after ``max_rounds``
-  rounds or when the path grows beyond ``length_cap`` times its initial length. Random
-  numbers: ``primsel.seeding.rng(seed, stream, problem id, primitive id, trial)``.
-
-The geometry (:func:`segments_hit`, :func:`densify`) and the trial live in
-:mod:`primsel.motion.point_adaptation`; they are importable from here too.
+  so the resolution plays no part in planning and path checks). An obstacle containing the
+  start or the goal is redrawn by the sampler. The checks live in
+  :mod:`primsel.motion.point_checks`.
+* Adaptation: the arm's procedure (:mod:`primsel.motion.adaptation`), run by the same trial
+  loop with the point's checks (:func:`primsel.motion.point_checks.point_robot`): the path
+  densified at ``resolution`` is checked point by point, every colliding range gets one
+  displacement ``N(0, sigma^2 I_2)`` (``sigma`` in the plane's units) with a cosine taper
+  over ``taper`` neighbours, clamped to the square; ranges are not merged (merge gap 0). A
+  successful trial's path is also certified by the exact segment test.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from typing import ClassVar
 
 import numpy as np
 
-from primsel.motion.point_adaptation import (
-    PointAdaptParams,
-    adapt_trial,
-    densify,
-    pair_failure_rates,
-    segments_hit,
-)
+from primsel.motion.adaptation.driver import LoopAdaptation
+from primsel.motion.adaptation.params import taper_weights
+from primsel.motion.adaptation.seam import LoopRobot
+from primsel.motion.collision import densify
+from primsel.motion.point_checks import point_robot, segments_hit
 from primsel.motion.problems import (
     DiscProblemDomain,
     Problem,
     draw_discs,
     feature_grid,
 )
-from primsel.seeding import rng as keyed_rng
+
+
+@dataclass(frozen=True)
+class PointAdaptParams:
+    """Parameters of the point robot's adaptation (the trial loop's, in the plane's units).
+
+    Parameters
+    ----------
+    resolution : float
+        Discretisation resolution e (per coordinate).
+    sigma : float
+        Displacement standard deviation per coordinate.
+    taper : int
+        Neighbours each side of a colliding range that share its displacement (cosine taper).
+    max_rounds : int
+        Round budget of a trial.
+    length_cap : float
+        A trial whose dense path exceeds this multiple of its initial length fails.
+    """
+
+    resolution: float = 0.05
+    sigma: float = 0.05
+    taper: int = 4
+    max_rounds: int = 25
+    length_cap: float = 4.0
+    #: colliding ranges are never merged
+    merge_gap: ClassVar[int] = 0
+    #: no wall-clock cutoff
+    time_limit_s: ClassVar[None] = None
+
+    def __post_init__(self):
+        if not self.resolution > 0 or not self.sigma >= 0:
+            raise ValueError("need resolution > 0 and sigma >= 0")
+        if self.taper < 0 or self.max_rounds < 0 or not self.length_cap >= 1:
+            raise ValueError("need taper >= 0, max_rounds >= 0 and length_cap >= 1")
+
+    def taper_weights(self) -> np.ndarray:
+        """The cosine taper weights (:func:`primsel.motion.adaptation.params.taper_weights`)."""
+        return taper_weights(self.taper)
+
+    def as_dict(self) -> dict:
+        """The parameters as a plain dict (JSON-serialisable)."""
+        return asdict(self)
 
 
 @dataclass(frozen=True)
@@ -77,7 +113,7 @@ class DiscSettings:
 
 
 @dataclass(frozen=True)
-class PointDiscDomain(DiscProblemDomain):
+class PointDiscDomain(LoopAdaptation, DiscProblemDomain):
     """The point robot among discs as a :class:`~primsel.motion.domain.MotionDomain`.
 
     Parameters
@@ -297,91 +333,9 @@ class PointDiscDomain(DiscProblemDomain):
             length_cap=float(adapt_cfg["length_cap"]),
         )
 
-    def failure_rates(
-        self,
-        paths,
-        problems,
-        pair_problem_ids,
-        pair_primitive_ids,
-        *,
-        n_trials,
-        seed,
-        stream,
-        params,
-    ):
-        """Failure rate of each pair over ``n_trials`` trials (see the module docstring).
-
-        A pair whose path is free costs 0 without trials; one whose start or goal lies in
-        a disc costs 1.
-
-        Parameters
-        ----------
-        paths : sequence of numpy.ndarray or None
-            The library's paths (a path in a pair is not None).
-        problems : sequence of Problem
-            The problems.
-        pair_problem_ids, pair_primitive_ids : numpy.ndarray
-            The pairs.
-        n_trials : int
-            Trials per pair, >= 1.
-        seed : int
-            Seed of the random numbers.
-        stream : str
-            Name of the random stream.
-        params : PointAdaptParams
-            The adaptation parameters.
-
-        Returns
-        -------
-        (numpy.ndarray, dict)
-            Rates and stats with the keys of
-            :meth:`primsel.motion.domain.MotionDomain.failure_rates`.
-        """
-        lo, hi = self.state_bounds()
-        return pair_failure_rates(
-            paths,
-            problems,
-            pair_problem_ids,
-            pair_primitive_ids,
-            n_trials=n_trials,
-            seed=seed,
-            stream=stream,
-            params=params,
-            ends=np.stack([self.start_q, self.goal_q]),
-            lo=lo,
-            hi=hi,
-        )
-
-    def adapt_once(self, path, problem, *, seed, stream, problem_id, primitive_id, trial, params):
-        """Trial ``trial`` of the pair (problem_id, primitive_id), see :meth:`failure_rates`.
-
-        Parameters
-        ----------
-        path : numpy.ndarray
-            Waypoints (m, 2).
-        problem : Problem
-            The discs.
-        seed : int
-            Seed of the random numbers.
-        stream : str
-            Name of the random stream.
-        problem_id, primitive_id, trial : int
-            The ids that key the trial's random numbers.
-        params : PointAdaptParams
-            The adaptation parameters.
-
-        Returns
-        -------
-        (bool, numpy.ndarray, int, int)
-            Success, the final control points, rounds, segment checks.
-        """
-        dense = densify(path, params.resolution)
-        g = keyed_rng(seed, stream, problem_id, primitive_id, trial)
-        lo, hi = self.state_bounds()
-        ok, c, rounds, checks, _ = adapt_trial(
-            dense, problem.centres, problem.radii, g, params, lo, hi
-        )
-        return bool(ok), c, int(rounds), int(checks)
+    def robot(self) -> LoopRobot:
+        """The point in its square as a robot of the trial loop."""
+        return point_robot(*self.state_bounds())
 
     # -------------------------------------------------------------- figure
 

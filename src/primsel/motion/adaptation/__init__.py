@@ -21,7 +21,7 @@ rounds (measured on a prototype). We read "perturb the configurations in collisi
    a. every maximal run of colliding segments a..b-1 is the control-point range [a, b];
       ranges are taken in order and merged while ``next_a - current_b < merge_gap``;
    b. for each range, in order, draw one displacement ``delta ~ N(0, sigma^2 I_n)`` for the
-      arm's n joints (n counter-based normals: the pairs at ``counter``, ``counter + 2``, ..
+      robot's n joints (n counter-based normals: the pairs at ``counter``, ``counter + 2``, ..
       of ceil(n/2) Box-Muller pairs, the last pair's second normal unused for odd n, the
       counter then advanced by 2 ceil(n/2); for the paper's 4 links the pairs at ``counter``
       and ``counter + 2``, advanced by 4), add ``w * delta`` to ``C[a-taper .. b+taper]``
@@ -45,12 +45,14 @@ numba thread count.
 Modules
 -------
 params       :class:`AdaptParams` (validated, frozen) and the defaults
-packing      the kernel's grouped inputs and outputs (named tuples of arrays)
-batch        the compiled batch collision check (single precision, exact flags; 4 and n links)
-kernel       the numba kernels of the paper's 4-link arm: segment checks, one trial, the loops
-kernel_n     the same kernels for an arm of any number of links (the joints as arrays)
+packing      the loop's grouped inputs and outputs (named tuples of arrays)
+seam         what a robot supplies to the loop: compiled operations dispatched on its kernel
+             type (exact and batch checks, certification, scenes) and a numpy oracle
+loop         the one trial loop (numba): segment checks, one trial, the parallel drivers
+arm_robot    the planar arm as a robot of the loop (4-link and n-link batch checks)
+batch        the planar arm's compiled batch collision check (single precision, exact flags)
 driver       :func:`failure_rates` and :func:`adapt_once`, the Python entry points
-reference    the same procedure in plain numpy; tests check the two agree exactly
+reference    the same procedure in plain numpy, for any robot; tests check the two agree
 calibration  :func:`adaptation_diagnostics`: length cap, round budget, rate histogram
 """
 

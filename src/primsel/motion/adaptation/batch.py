@@ -18,7 +18,8 @@
 
 :func:`batch_collide` is the paper's 4-link arm's; :func:`batch_collide_n` is the same check
 for any number of links (with :func:`primsel.motion.collision.config_collides_q` as the
-exact check), the n-link kernel's (:mod:`primsel.motion.adaptation.kernel_n`).
+exact check). The trial loop calls them through the arm's robot
+(:mod:`primsel.motion.adaptation.arm_robot`).
 """
 
 from __future__ import annotations
@@ -203,14 +204,8 @@ def batch_workspace(width):
         float32 (14, width), zero: positions (rows 0-9) and link angles (rows 10-13).
     gap : numpy.ndarray
         float32 (width,): the least squared gaps.
-    hit : numpy.ndarray
-        bool (width,): the collision flags.
     """
-    return (
-        np.zeros((14, width), dtype=np.float32),
-        np.empty(width, dtype=np.float32),
-        np.empty(width, dtype=np.bool_),
-    )
+    return np.zeros((14, width), dtype=np.float32), np.empty(width, dtype=np.float32)
 
 
 @numba.njit(cache=True, fastmath=True)
@@ -272,8 +267,8 @@ def batch_collide(Q, m, lengths, tables, P, gap, hit):
 
 # ------------------------------------------------------------------ any number of links
 #
-# The same check for an arm of n links (the n-link kernel of
-# :mod:`primsel.motion.adaptation.kernel_n`); the 4-link functions above stay the paper's
+# The same check for an arm of n links (the robot ``PlanarArmKernel`` of
+# :mod:`primsel.motion.adaptation.arm_robot`); the 4-link functions above stay the paper's
 # arm's fast path. Differences: the absolute link angles are summed in double precision (in
 # the reference's order) and reduced to [-pi, pi] before the conversion to single precision,
 # so the angles' error (below 2e-7 rad) does not grow with the number of links, and the
@@ -365,14 +360,11 @@ def batch_workspace_n(n_links, width):
         float64 (width,): running angle sums.
     gap : numpy.ndarray
         float32 (width,): the least squared gaps.
-    hit : numpy.ndarray
-        bool (width,): the collision flags.
     """
     return (
         np.zeros((3 * n_links + 2, width), dtype=np.float32),
         np.empty(width),
         np.empty(width, dtype=np.float32),
-        np.empty(width, dtype=np.bool_),
     )
 
 

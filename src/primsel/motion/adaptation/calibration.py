@@ -11,10 +11,11 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from primsel.motion.adaptation.arm_robot import DEFAULT_ROBOT
 from primsel.motion.adaptation.driver import failure_rates
 from primsel.motion.adaptation.params import DEFAULT_PARAMS, AdaptParams
 from primsel.motion.adaptation.reference import failure_rates_reference
-from primsel.motion.arm import DEFAULT_ARM, Arm
+from primsel.motion.adaptation.seam import LoopRobot
 from primsel.motion.problems import Problem
 
 #: Keys of ``diag["budget"]`` that are wall-time measurements (saved apart from the rest).
@@ -84,7 +85,7 @@ def adaptation_diagnostics(
     paper_cutoff_s: float = 0.1,
     full_study_pairs: int = 60_000,
     n_cores: int = 2,
-    arm: Arm = DEFAULT_ARM,
+    robot: LoopRobot = DEFAULT_ROBOT,
 ) -> dict:
     """Data for the adaptation report: cap, budget calibration and rate histogram.
 
@@ -119,8 +120,8 @@ def adaptation_diagnostics(
         Pairs of the full study, for the projected run time.
     n_cores : int
         Cores of the projected run time.
-    arm : Arm
-        The arm.
+    robot : LoopRobot
+        The robot (default the paper's arm).
 
     Returns
     -------
@@ -153,7 +154,7 @@ def adaptation_diagnostics(
         seed=seed,
         stream=stream,
         params=run_params,
-        arm=arm,
+        robot=robot,
         return_trials=True,
     )
     d = st["trials_detail"]
@@ -226,7 +227,7 @@ def adaptation_diagnostics(
         seed=seed,
         stream=stream,
         params=ref_params,
-        arm=arm,
+        robot=robot,
     )
     ref_rounds = int(rst["trials_detail"]["rounds"].sum()) if rst["trials"] else 0
     ref_s_per_round = rst["seconds"] / ref_rounds if ref_rounds else float("nan")

@@ -1,9 +1,9 @@
-"""The Python entry points of the compiled kernel: :func:`failure_rates`, :func:`adapt_once`.
+"""The Python entry points of the trial loop: :func:`failure_rates`, :func:`adapt_once`.
 
-Both take the arm's kernel: the paper's 4-link arm runs
-:mod:`primsel.motion.adaptation.kernel` (the joints as scalars, its fast path), every other
-number of links :mod:`primsel.motion.adaptation.kernel_n` (the joints as arrays); both give
-the numpy reference's outcomes (:mod:`primsel.motion.adaptation.reference`).
+Both run :mod:`primsel.motion.adaptation.loop` on a robot
+(:class:`~primsel.motion.adaptation.seam.LoopRobot`; the paper's arm by default,
+:func:`~primsel.motion.adaptation.arm_robot.arm_robot` for another arm) and give the numpy
+reference's outcomes (:mod:`primsel.motion.adaptation.reference`).
 """
 
 from __future__ import annotations
@@ -15,10 +15,9 @@ from collections.abc import Sequence
 import numba
 import numpy as np
 
-from primsel.motion.adaptation.kernel import adapt_trial, pairs_initially_free, run_trials
-from primsel.motion.adaptation.kernel_n import adapt_trial_n, pairs_initially_free_n, run_trials_n
+from primsel.motion.adaptation.arm_robot import DEFAULT_ROBOT
+from primsel.motion.adaptation.loop import adapt_trial, pairs_initially_free, run_trials
 from primsel.motion.adaptation.packing import (
-    ObstacleTables,
     PackedPaths,
     Pairs,
     TrialOutcomes,
@@ -26,10 +25,8 @@ from primsel.motion.adaptation.packing import (
     TrialSettings,
 )
 from primsel.motion.adaptation.params import DEFAULT_PARAMS, AdaptParams
-from primsel.motion.arm import DEFAULT_ARM, Arm
+from primsel.motion.adaptation.seam import LoopRobot
 from primsel.motion.collision import check_path_array, densify
-from primsel.motion.geometry import N_LINKS
-from primsel.motion.problems import Problem
 from primsel.motion.rng import seed_key, trial_key
 
 
@@ -51,15 +48,8 @@ def _validate_pairs(pair_problem_ids, pair_primitive_ids, n_problems, n_paths, p
     return prob, prim
 
 
-def _kernels(arm: Arm):
-    """``(adapt_trial, pairs_initially_free, run_trials)`` of the arm's kernel."""
-    if arm.n_links == N_LINKS:
-        return adapt_trial, pairs_initially_free, run_trials
-    return adapt_trial_n, pairs_initially_free_n, run_trials_n
-
-
-def pack_pairs(paths, problems, prob, prim, lengths, resolution):
-    """The kernel's inputs for pairs (problems[prob[p]], paths[prim[p]]).
+def pack_pairs(paths, problems, prob, prim, robot, resolution):
+    """The loop's inputs for pairs (problems[prob[p]], paths[prim[p]]).
 
     Only what the pairs use is packed, so shards stay cheap; the pairs keep the given ids as
     the keys of their random numbers.
@@ -70,36 +60,36 @@ def pack_pairs(paths, problems, prob, prim, lengths, resolution):
         Waypoint paths (m_j, n) and problems, indexed by ``prim`` and ``prob``.
     prob, prim : numpy.ndarray
         int64 (n_pairs,) problem and path ids (validated by the caller).
-    lengths : numpy.ndarray
-        Link lengths (n,): the arm's n links (every used path must have n columns).
+    robot : LoopRobot
+        The robot (every used path must have its n joints as columns).
     resolution : float
         Resolution e of the densified paths.
 
     Returns
     -------
-    tables : ObstacleTables
-        The used problems' obstacle tables, stacked.
+    scenes : NamedTuple
+        The used problems' scenes, stacked (:attr:`LoopRobot.stack_scenes`).
     packed : PackedPaths
         The used paths, densified at ``resolution``.
     pairs : Pairs
-        Local indices into ``tables`` and ``packed``, and the ids as keys.
+        Local indices into ``scenes`` and ``packed``, and the ids as keys.
     """
     used_prob, prob_local = np.unique(prob, return_inverse=True)
     used_prim, prim_local = np.unique(prim, return_inverse=True)
-    tables = ObstacleTables.stack([problems[i] for i in used_prob], lengths)
-    packed = PackedPaths.build([paths[j] for j in used_prim], resolution, len(lengths))
+    scenes = robot.stack_scenes([problems[i] for i in used_prob])
+    packed = PackedPaths.build([paths[j] for j in used_prim], resolution, robot.n_joints)
     pairs = Pairs(
         np.ascontiguousarray(prob_local, dtype=np.int64),
         np.ascontiguousarray(prim_local, dtype=np.int64),
         prob,
         prim,
     )
-    return tables, packed, pairs
+    return scenes, packed, pairs
 
 
 def failure_rates(
     paths: Sequence[np.ndarray | None],
-    problems: Sequence[Problem],
+    problems: Sequence,
     pair_problem_ids,
     pair_primitive_ids,
     *,
@@ -107,7 +97,7 @@ def failure_rates(
     seed: int = 0,
     stream: str = "adapt",
     params: AdaptParams = DEFAULT_PARAMS,
-    arm: Arm = DEFAULT_ARM,
+    robot: LoopRobot = DEFAULT_ROBOT,
     return_trials: bool = False,
 ):
     """Adaptation failure rate of each (primitive path, problem) pair over ``n_trials`` trials.
@@ -121,9 +111,9 @@ def failure_rates(
     Parameters
     ----------
     paths : sequence of numpy.ndarray or None
-        ``paths[j]`` is primitive j's waypoint path (m_j, n), n the arm's links; None for an
-        unsolved problem (no pair may use it).
-    problems : sequence of Problem
+        ``paths[j]`` is primitive j's waypoint path (m_j, n), n the robot's joints; None for
+        an unsolved problem (no pair may use it).
+    problems : sequence
         ``problems[i]`` is the problem with id i.
     pair_problem_ids, pair_primitive_ids : array_like of int
         The pairs, (n_pairs,) each.
@@ -134,10 +124,10 @@ def failure_rates(
     stream : str
         Name of the random stream.
     params : AdaptParams
-        The adaptation parameters.
-    arm : Arm
-        The arm, of any number of links n >= 2 (the 4-link kernel for 4, the n-link one
-        otherwise: the same outcomes as the numpy reference either way).
+        The adaptation parameters (or a robot's own with the same attributes, e.g.
+        :class:`~primsel.motion.point_robot.PointAdaptParams`).
+    robot : LoopRobot
+        The robot (default the paper's arm).
     return_trials : bool
         Also return the per-trial arrays of the colliding pairs.
 
@@ -157,29 +147,27 @@ def failure_rates(
     ValueError
         If ``n_trials < 1``, the pair arrays differ in length or do not
         index ``problems`` and ``paths``, a pair uses a None path, or a used path is invalid
-        (not of shape (m, n) for the arm's n links, or not finite).
+        (not of shape (m, n) for the robot's n joints, or not finite).
     TypeError
-        If ``params`` is not an :class:`AdaptParams` or a used problem is not a Problem.
+        If ``params`` is not an :class:`AdaptParams` or a used problem is not the robot's.
     """
     if n_trials < 1:
         raise ValueError(f"n_trials must be >= 1, got {n_trials}")
-    if not isinstance(params, AdaptParams):
-        raise TypeError("params must be an AdaptParams")
+    if not callable(getattr(params, "taper_weights", None)):
+        raise TypeError("params must be an AdaptParams (or a robot's adaptation parameters)")
     prob, prim = _validate_pairs(
         pair_problem_ids, pair_primitive_ids, len(problems), len(paths), paths
     )
     n_pairs = prob.size
     t_start = time.perf_counter()
-    lengths = arm.lengths
-    _trial, initially_free, trials_kernel = _kernels(arm)
-    tables, packed, pairs = pack_pairs(paths, problems, prob, prim, lengths, params.resolution)
+    scenes, packed, pairs = pack_pairs(paths, problems, prob, prim, robot, params.resolution)
 
     free = np.zeros(n_pairs, dtype=np.bool_)
     endpoint_bad = np.zeros(n_pairs, dtype=np.bool_)
     first_checks = np.zeros(n_pairs, dtype=np.int64)
     if n_pairs:
-        initially_free(
-            pairs, packed, tables, lengths, params.resolution, free, endpoint_bad, first_checks
+        pairs_initially_free(
+            robot.kernel, pairs, packed, scenes, params.resolution, free, endpoint_bad, first_checks
         )
     colliding = ~free & ~endpoint_bad
     cp = np.flatnonzero(colliding)
@@ -191,14 +179,14 @@ def failure_rates(
     out = TrialOutcomes.empty(n_items)
     t_trials = time.perf_counter()
     if n_items:
-        trials_kernel(
+        run_trials(
+            robot.kernel,
             trials,
             pairs,
             packed,
-            tables,
-            lengths,
+            scenes,
             seed_key(seed, stream),
-            TrialSettings.build(params, arm.joint_limit),
+            TrialSettings.build(params, robot.lower, robot.upper),
             out,
         )
     trial_seconds = time.perf_counter() - t_trials
@@ -258,7 +246,7 @@ def failure_rates(
 
 def adapt_once(
     path: np.ndarray,
-    problem: Problem,
+    problem,
     *,
     seed: int = 0,
     stream: str = "online",
@@ -266,7 +254,7 @@ def adapt_once(
     primitive_id: int = 0,
     trial: int = 0,
     params: AdaptParams = DEFAULT_PARAMS,
-    arm: Arm = DEFAULT_ARM,
+    robot: LoopRobot = DEFAULT_ROBOT,
 ):
     """One adaptation trial of ``path`` to ``problem``.
 
@@ -276,9 +264,9 @@ def adapt_once(
     Parameters
     ----------
     path : numpy.ndarray
-        Waypoint path (m, n), n the arm's links.
-    problem : Problem
-        The problem to adapt the path to.
+        Waypoint path (m, n), n the robot's joints.
+    problem : object
+        The problem to adapt the path to (one of the robot's).
     seed : int
         Seed of the random numbers.
     stream : str
@@ -287,8 +275,8 @@ def adapt_once(
         The ids that key the trial's random numbers.
     params : AdaptParams
         The adaptation parameters.
-    arm : Arm
-        The arm, of any number of links n >= 2.
+    robot : LoopRobot
+        The robot (default the paper's arm).
 
     Returns
     -------
@@ -306,17 +294,111 @@ def adapt_once(
     ValueError
         For an invalid ``path`` (:func:`primsel.motion.collision.check_path_array`).
     TypeError
-        If ``problem`` is not a :class:`~primsel.motion.problems.Problem`.
+        If ``problem`` is not one of the robot's problems.
     """
-    path = check_path_array(path, n_links=arm.n_links)
-    if not isinstance(problem, Problem):
-        raise TypeError(f"problem must be a Problem, got {type(problem).__name__}")
-    tables = ObstacleTables.stack([problem], arm.lengths).of(0)
+    path = check_path_array(path, n_links=robot.n_joints)
+    stacked = robot.stack_scenes([problem])
+    scene = type(stacked)(*(a[0] for a in stacked))
     C = np.ascontiguousarray(densify(path, params.resolution))
     key = trial_key(
         seed_key(seed, stream), np.uint64(problem_id), np.uint64(primitive_id), np.uint64(trial)
     )
-    ok, rounds, chk, _cap, _ratio = _kernels(arm)[0](
-        C, np.uint64(key), arm.lengths, tables, TrialSettings.build(params, arm.joint_limit)
-    )
+    settings = TrialSettings.build(params, robot.lower, robot.upper)
+    ok, rounds, chk, _cap, _ratio = adapt_trial(robot.kernel, scene, C, np.uint64(key), settings)
     return bool(ok), densify(C, params.resolution), int(rounds), int(chk)
+
+
+class LoopAdaptation:
+    """The adaptation members of a motion domain whose robot runs the trial loop.
+
+    A domain that inherits them provides ``robot() -> LoopRobot``; its
+    ``failure_rates`` and ``adapt_once`` (:class:`primsel.motion.domain.MotionDomain`) are
+    then :func:`failure_rates` and :func:`adapt_once` on that robot.
+    """
+
+    def robot(self) -> LoopRobot:
+        """The domain's robot as the trial loop sees it."""
+        raise NotImplementedError
+
+    def failure_rates(
+        self,
+        paths,
+        problems,
+        pair_problem_ids,
+        pair_primitive_ids,
+        *,
+        n_trials,
+        seed,
+        stream,
+        params,
+    ):
+        """:func:`failure_rates` of the pairs on the domain's robot.
+
+        Parameters
+        ----------
+        paths : sequence of numpy.ndarray or None
+            The library's paths.
+        problems : sequence
+            The problems.
+        pair_problem_ids, pair_primitive_ids : numpy.ndarray
+            The pairs.
+        n_trials : int
+            Trials per pair.
+        seed : int
+            Seed of the random numbers.
+        stream : str
+            Name of the random stream.
+        params : object
+            The domain's adaptation parameters (:meth:`adapt_params`).
+
+        Returns
+        -------
+        (numpy.ndarray, dict)
+            Rates and stats, see :meth:`primsel.motion.domain.MotionDomain.failure_rates`.
+        """
+        return failure_rates(
+            paths,
+            problems,
+            pair_problem_ids,
+            pair_primitive_ids,
+            n_trials=n_trials,
+            seed=seed,
+            stream=stream,
+            params=params,
+            robot=self.robot(),
+        )
+
+    def adapt_once(self, path, problem, *, seed, stream, problem_id, primitive_id, trial, params):
+        """:func:`adapt_once` on the domain's robot.
+
+        Parameters
+        ----------
+        path : numpy.ndarray
+            Waypoint path (m, n).
+        problem : object
+            The problem.
+        seed : int
+            Seed of the random numbers.
+        stream : str
+            Name of the random stream.
+        problem_id, primitive_id, trial : int
+            The ids that key the trial's random numbers.
+        params : object
+            The domain's adaptation parameters.
+
+        Returns
+        -------
+        (bool, numpy.ndarray, int, int)
+            Success, the adapted dense path, rounds, configuration checks.
+        """
+        return adapt_once(
+            path,
+            problem,
+            seed=seed,
+            stream=stream,
+            problem_id=problem_id,
+            primitive_id=primitive_id,
+            trial=trial,
+            params=params,
+            robot=self.robot(),
+        )

@@ -54,6 +54,9 @@ class ObstacleTables(NamedTuple):
         TypeError
             If an element is not a :class:`~primsel.motion.problems.Problem`.
         """
+        for i, p in enumerate(problems):
+            if not isinstance(p, Problem):
+                raise TypeError(f"problems[{i}] is {type(p).__name__}, not Problem")
         m = max(1, max((p.n_obstacles for p in problems), default=0))
         n = len(problems)
         reach = np.cumsum(np.asarray(lengths, dtype=np.float64).reshape(-1))
@@ -64,8 +67,6 @@ class ObstacleTables(NamedTuple):
         link_obs = np.zeros((n, n_links, m), dtype=np.int64)
         link_cnt = np.zeros((n, n_links), dtype=np.int64)
         for i, p in enumerate(problems):
-            if not isinstance(p, Problem):
-                raise TypeError(f"problems[{i}] is {type(p).__name__}, not Problem")
             k = p.n_obstacles
             cx[i, :k] = p.centres[:, 0]
             cy[i, :k] = p.centres[:, 1]
@@ -215,9 +216,10 @@ class TrialOutcomes(NamedTuple):
 
 
 class TrialSettings(NamedTuple):
-    """:class:`AdaptParams` and the arm's joint limit as the kernel reads them.
+    """:class:`AdaptParams` and the robot's joint limits as the trial loop reads them.
 
-    ``sigma`` is in radians, ``taper_w`` holds :meth:`AdaptParams.taper_weights` and
+    ``sigma`` is in radians, ``taper_w`` holds :meth:`AdaptParams.taper_weights`, ``lower``
+    and ``upper`` (n,) are the limits a perturbed control point is clamped to, and
     ``time_limit`` <= 0 disables the wall-clock cutoff.
     """
 
@@ -227,24 +229,25 @@ class TrialSettings(NamedTuple):
     merge_gap: int
     max_rounds: int
     length_cap: float
-    joint_limit: float
+    lower: np.ndarray
+    upper: np.ndarray
     time_limit: float
 
     @classmethod
-    def build(cls, params: AdaptParams, joint_limit: float) -> TrialSettings:
-        """Settings of ``params`` for an arm with joint limits ``[-joint_limit, joint_limit]``.
+    def build(cls, params: AdaptParams, lower: np.ndarray, upper: np.ndarray) -> TrialSettings:
+        """Settings of ``params`` for a robot with joint limits ``[lower, upper]``.
 
         Parameters
         ----------
         params : AdaptParams
             The adaptation parameters.
-        joint_limit : float
-            The arm's joint limit in radians.
+        lower, upper : numpy.ndarray
+            float64 (n,): the robot's joint limits.
 
         Returns
         -------
         TrialSettings
-            The kernel's view of the parameters.
+            The loop's view of the parameters.
         """
         return cls(
             params.resolution,
@@ -253,6 +256,7 @@ class TrialSettings(NamedTuple):
             params.merge_gap,
             params.max_rounds,
             params.length_cap,
-            joint_limit,
+            np.ascontiguousarray(lower, dtype=np.float64),
+            np.ascontiguousarray(upper, dtype=np.float64),
             params.time_limit_s or 0.0,
         )

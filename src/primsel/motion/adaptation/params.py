@@ -10,11 +10,30 @@ import numpy as np
 from primsel.motion.geometry import sincos_np
 from primsel.motion.planning import DEFAULT_RESOLUTION
 
-#: Default round budget: the largest the study's default run affords within its run-time
-#: limit, below the about 200 rounds a straightforward implementation performs in the
-#: paper's 0.1 s cutoff (docs/motion.md, "The round budget"; the calibration is measured by
-#: :func:`primsel.motion.adaptation.adaptation_diagnostics`).
+#: Default round budget, chosen for the default run's time bound (docs/motion.md, "The round
+#: budget"); the paper's 0.1 s cutoff is about 200 rounds of a straightforward
+#: implementation (calibrated by :func:`primsel.motion.adaptation.adaptation_diagnostics`).
 DEFAULT_MAX_ROUNDS = 100
+
+
+def taper_weights(taper: int) -> np.ndarray:
+    """Cosine taper weights of a taper over ``taper`` control points.
+
+    Parameters
+    ----------
+    taper : int
+        Control points on each side of a range, >= 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``w[d] = (1 + cos(pi d / (taper + 1))) / 2`` for d = 0..taper, with ``w[0] = 1``.
+    """
+    d = np.arange(taper + 1, dtype=np.float64)
+    _, c = sincos_np(np.pi * d / (taper + 1))
+    w = 0.5 * (1.0 + c)
+    w[0] = 1.0
+    return w
 
 
 @dataclass(frozen=True)
@@ -68,18 +87,8 @@ class AdaptParams:
         return math.radians(self.sigma_deg)
 
     def taper_weights(self) -> np.ndarray:
-        """Cosine taper weights, shared by the kernel and the reference.
-
-        Returns
-        -------
-        numpy.ndarray
-            ``w[d] = (1 + cos(pi d / (taper + 1))) / 2`` for d = 0..taper, with ``w[0] = 1``.
-        """
-        d = np.arange(self.taper + 1, dtype=np.float64)
-        _, c = sincos_np(np.pi * d / (self.taper + 1))
-        w = 0.5 * (1.0 + c)
-        w[0] = 1.0
-        return w
+        """Cosine taper weights, shared by the loop and the reference (:func:`taper_weights`)."""
+        return taper_weights(self.taper)
 
     def as_dict(self) -> dict:
         """The parameters as a plain dict (JSON-serialisable)."""

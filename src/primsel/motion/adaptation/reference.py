@@ -1,14 +1,17 @@
-"""Plain numpy implementation of the adaptation procedure (the kernel's test oracle).
+"""Plain numpy implementation of the adaptation procedure (the trial loop's test oracle).
 
 Written for readability, one trial at a time, vectorised only within a round; it follows the
-procedure described in :mod:`primsel.motion.adaptation` step by step with the IEEE
-operations of :func:`primsel.motion.collision.config_collides` (the polynomial
-``sincos_np``, the same segment-circle formula) and the counter-based generator's numpy
-twin, for an arm of any number of links n (the kernel's draw rule for the n normals of a
-displacement: :func:`perturbation_np`). The kernel computes its collision flags differently
+procedure described in :mod:`primsel.motion.adaptation` step by step with the
+counter-based generator's numpy twin (the loop's draw rule for the n normals of a
+displacement: :func:`perturbation_np`), for any robot: the collision flags of
+configurations come from the robot's numpy check (:attr:`LoopRobot.oracle_collisions
+<primsel.motion.adaptation.seam.LoopRobot>`), written apart from its compiled checks. For
+the planar arm that is :func:`collisions_np`, the IEEE operations of
+:func:`primsel.motion.collision.config_collides` (the polynomial ``sincos_np``, the same
+segment-circle formula). The compiled loop computes its flags differently
 (:mod:`primsel.motion.adaptation.batch`) but provably decides every configuration as this
 arithmetic does, so outcomes, round counts and check counts are equal exactly; this module
-does not import the kernel. It is ~50-100x slower and is used by tests, by the benchmark, and
+does not import the loop. It is ~50-100x slower and is used by tests, by the benchmark, and
 to calibrate the round budget (what a straightforward implementation does in the paper's
 0.1 s).
 """
@@ -16,15 +19,14 @@ to calibrate the round budget (what a straightforward implementation does in the
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
 from primsel.motion.adaptation.params import DEFAULT_PARAMS, AdaptParams
-from primsel.motion.arm import DEFAULT_ARM, Arm
-from primsel.motion.collision import check_path_array, obstacle_tables
+from primsel.motion.adaptation.seam import LoopRobot
+from primsel.motion.collision import check_path_array
 from primsel.motion.geometry import sincos_np
-from primsel.motion.problems import Problem
 from primsel.motion.rng import normal_pair_np, seed_key, trial_key_np
 
 
@@ -155,12 +157,12 @@ def collisions_np(q: np.ndarray, lengths: np.ndarray, tables) -> np.ndarray:
     return hit
 
 
-def _check(C, segs, ks, lengths, tables):
+def _check(C, segs, ks, collides):
     """Collision flag of each segment in ``segs`` and the number of configurations checked."""
     if segs.size == 0:
         return np.zeros(0, dtype=bool), 0
     q = _segment_configs(C, segs, ks)
-    hit = collisions_np(q, lengths, tables)
+    hit = collides(q)
     start = np.cumsum(ks[segs]) - ks[segs]
     return np.logical_or.reduceat(hit, start), q.shape[0]
 
@@ -183,10 +185,10 @@ def _ranges(col: np.ndarray, merge_gap: int) -> list[tuple[int, int]]:
 def adapt_trial_np(
     dense: np.ndarray,
     key,
-    lengths: np.ndarray,
-    tables,
+    collides: Callable[[np.ndarray], np.ndarray],
     params: AdaptParams,
-    joint_limit: float = np.pi,
+    lower: np.ndarray,
+    upper: np.ndarray,
 ):
     """One adaptation trial on a densified path.
 
@@ -196,14 +198,13 @@ def adapt_trial_np(
         The primitive path densified at e (N, n): the initial control points (not modified).
     key : numpy.uint64
         The trial's random key (:func:`primsel.motion.rng.trial_key_np`).
-    lengths : numpy.ndarray
-        Link lengths (n,).
-    tables : tuple
-        ``(cx, cy, r2, link_obs, link_cnt)`` of the problem.
+    collides : callable
+        ``q (p, n) -> bool (p,)``: the collision flags of configurations in the problem
+        (for the planar arm, :func:`collisions_np` with the problem's tables).
     params : AdaptParams
         The adaptation parameters.
-    joint_limit : float
-        The arm's joint limit in radians.
+    lower, upper : numpy.ndarray
+        The joint limits (n,) a perturbed control point is clamped to.
 
     Returns
     -------
@@ -213,7 +214,7 @@ def adapt_trial_np(
     """
     C = np.array(dense, dtype=np.float64)
     n = C.shape[0]
-    endpoints = collisions_np(C[[0, n - 1]], lengths, tables)
+    endpoints = collides(C[[0, n - 1]])
     if endpoints.any():
         return False, 0, 2, False, 1.0, C
     t0 = time.perf_counter()
@@ -222,7 +223,7 @@ def adapt_trial_np(
     ks = _steps(C, params.resolution)
     n0 = int(ks.sum()) + 1
     cap = params.length_cap * n0
-    col, checks = _check(C, np.arange(n - 1), ks, lengths, tables)
+    col, checks = _check(C, np.arange(n - 1), ks, collides)
     if not col.any():
         return True, 0, checks, False, 1.0, C
     max_ratio = 1.0
@@ -241,7 +242,7 @@ def adapt_trial_np(
                 np.where(idx > b, taper_w[np.clip(idx - b, 0, taper)], 1.0),
             )
             C[lo : hi + 1] = np.minimum(
-                np.maximum(C[lo : hi + 1] + w[:, None] * delta[None, :], -joint_limit), joint_limit
+                np.maximum(C[lo : hi + 1] + w[:, None] * delta[None, :], lower), upper
             )
             dirty[lo - 1 : hi + 1] = True
         segs = np.flatnonzero(dirty)
@@ -250,7 +251,7 @@ def adapt_trial_np(
         max_ratio = max(max_ratio, total / n0)
         if total > cap:
             return False, r, checks, True, max_ratio, C
-        seg_col, chk = _check(C, segs, ks, lengths, tables)
+        seg_col, chk = _check(C, segs, ks, collides)
         col[segs] = seg_col
         checks += chk
         if not col.any():
@@ -262,26 +263,28 @@ def adapt_trial_np(
 
 def failure_rates_reference(
     paths: Sequence[np.ndarray | None],
-    problems: Sequence[Problem],
+    problems: Sequence,
     pair_problem_ids,
     pair_primitive_ids,
     *,
+    robot: LoopRobot,
     n_trials: int = 100,
     seed: int = 0,
     stream: str = "adapt",
     params: AdaptParams = DEFAULT_PARAMS,
-    arm: Arm = DEFAULT_ARM,
 ):
     """Same contract as :func:`primsel.motion.adaptation.failure_rates`, in plain numpy.
 
     Parameters
     ----------
     paths : sequence of numpy.ndarray or None
-        ``paths[j]`` is primitive j's waypoint path (m_j, n), n the arm's links.
-    problems : sequence of Problem
+        ``paths[j]`` is primitive j's waypoint path (m_j, n), n the robot's joints.
+    problems : sequence
         ``problems[i]`` is the problem with id i.
     pair_problem_ids, pair_primitive_ids : array_like of int
         The pairs, (n_pairs,) each.
+    robot : LoopRobot
+        The robot: its numpy collision check and joint limits are used.
     n_trials : int
         Trials per colliding pair.
     seed : int
@@ -290,8 +293,6 @@ def failure_rates_reference(
         Name of the random stream.
     params : AdaptParams
         The adaptation parameters.
-    arm : Arm
-        The arm, of any number of links.
 
     Returns
     -------
@@ -305,14 +306,13 @@ def failure_rates_reference(
     Raises
     ------
     ValueError
-        If the pair arrays differ in length, or a used path does not have the arm's number
-        of joints.
+        If the pair arrays differ in length, or a used path does not have the robot's
+        number of joints.
     """
     prob = np.asarray(pair_problem_ids, dtype=np.int64).reshape(-1)
     prim = np.asarray(pair_primitive_ids, dtype=np.int64).reshape(-1)
     if prob.shape != prim.shape:
         raise ValueError("pair id arrays must have the same length")
-    lengths = arm.lengths
     skey = seed_key(seed, stream)
     n_pairs = prob.size
     rates = np.zeros(n_pairs)
@@ -329,17 +329,21 @@ def failure_rates_reference(
     t_start = time.perf_counter()
     n_items = 0
     for p in range(n_pairs):
-        problem = problems[prob[p]]
-        tables = obstacle_tables(lengths, problem.centres, problem.radii)
+        scene = robot.oracle_scene(problems[prob[p]])
+
+        def collides(q, scene=scene):
+            return robot.oracle_collisions(q, scene)
+
         dense = densify_np(
-            check_path_array(paths[prim[p]], f"paths[{prim[p]}]", arm.n_links), params.resolution
+            check_path_array(paths[prim[p]], f"paths[{prim[p]}]", robot.n_joints),
+            params.resolution,
         )
-        if collisions_np(dense[[0, -1]], lengths, tables).any():
+        if collides(dense[[0, -1]]).any():
             endpoint_bad[p] = True
             rates[p] = 1.0
             continue
         ks = _steps(dense, params.resolution)
-        col, chk = _check(dense, np.arange(dense.shape[0] - 1), ks, lengths, tables)
+        col, chk = _check(dense, np.arange(dense.shape[0] - 1), ks, collides)
         mean_checks[p] = chk
         if not col.any():
             continue
@@ -349,7 +353,7 @@ def failure_rates_reference(
         for t in range(n_trials):
             key = trial_key_np(skey, prob[p], prim[p], t)
             ok, r, c, caphit, ratio, _ = adapt_trial_np(
-                dense, key, lengths, tables, params, arm.joint_limit
+                dense, key, collides, params, robot.lower, robot.upper
             )
             successes[p] += ok
             cap_hits[p] += caphit

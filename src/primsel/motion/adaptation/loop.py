@@ -1,75 +1,94 @@
-"""The compiled adaptation kernel for an arm of any number of links n >= 2 (numba).
+"""The trial loop of the adaptation procedure, compiled with numba, for any robot.
 
-:mod:`primsel.motion.adaptation.kernel` is the paper's 4-link arm's kernel, with the
-joint angles as separate scalars; this module performs the same procedure with the joints
-as arrays of n entries (control points (N, n), batches (n, width)), and the driver
-(:mod:`primsel.motion.adaptation.driver`) takes it for every arm of other than 4 links. The
-organisation (blocks of :data:`~primsel.motion.adaptation.kernel.TRIAL_BLOCK` trials, one
-workspace per block, the first check shared by a pair's trials) and the outcomes (equal to
-the numpy reference's, :mod:`primsel.motion.adaptation.reference`, whatever the thread
-count) are the 4-link kernel's; the collision flags come from
-:func:`primsel.motion.adaptation.batch.batch_collide_n` and the exact
-:func:`primsel.motion.collision.config_collides_q`.
+The procedure is described in :mod:`primsel.motion.adaptation`; this module is its only
+compiled copy, and :mod:`primsel.motion.adaptation.reference` performs the same operations
+in plain numpy. What a robot supplies (its exact configuration check, its batch check, the
+certification of a path, the view of one problem's scene) comes through the operations of
+:mod:`primsel.motion.adaptation.seam`, which numba resolves by the type of the robot's
+kernel and compiles into this loop. Configurations are rows of n joints: control points
+(N, n), batches (n, width); arguments are grouped in the named tuples of
+:mod:`primsel.motion.adaptation.packing`.
 
 The perturbation of a range (the draw rule, shared with the reference): its n normals are
 the pairs ``normal_pair(key, counter + 2 p)`` for p = 0 .. ceil(n/2) - 1, in order (z_2p,
 z_2p+1 of pair p), the second normal of the last pair unused when n is odd, and the counter
-then advances by ``2 ceil(n/2)``. At n = 4 these are the 4-link kernel's draws exactly
-(pairs at ``counter`` and ``counter + 2``, the counter advanced by 4), and on a 4-link arm
-this module's outcomes equal that kernel's (tested).
+then advances by ``2 ceil(n/2)``.
+
+Organisation of :func:`run_trials`: the work items are split into blocks of
+:data:`TRIAL_BLOCK` consecutive items, run in parallel; a block allocates one workspace
+(control points, per-segment arrays, the batch and the robot's batch workspace) and reuses
+it for all its trials. All trials of a pair start from the same densified path, so the
+start/goal check and the first check of every segment (round 0) are computed once per pair
+and block, and the steps and flags copied into each further trial; that trial still reports
+the same ``checks`` (the first check's configurations are counted as if it ran them, as the
+reference does). Every trial's outcome, rounds, checks, cap hit and length ratio therefore
+equal the numpy reference's, whatever the thread count: a trial's random numbers come from
+its :func:`primsel.motion.rng.trial_key`, and the shared first check is a pure function of
+the pair. Each re-checked segment is checked in full (no early exit), so ``checks`` counts
+every configuration of every re-checked segment.
 """
 
 from __future__ import annotations
 
 import math
+import time
 
 import numba
 import numpy as np
 
-from primsel.motion.adaptation.batch import CHUNK, batch_collide_n, batch_workspace_n
-from primsel.motion.adaptation.kernel import TRIAL_BLOCK, tables_of, wall_clock
-from primsel.motion.certify import path_certified
-from primsel.motion.collision import config_collides_q, n_steps_q
+from primsel.motion.adaptation import seam
 from primsel.motion.rng import normal_pair, trial_key
+
+#: Trials per work block of :func:`run_trials`: a block reuses one workspace and computes
+#: the first check of a pair once for its consecutive trials.
+TRIAL_BLOCK = 64
+
+#: Extra batch width beyond twice the path's length, so a batch never starts too small.
+BATCH_MARGIN = 16
+
+
+@numba.njit(cache=True)
+def wall_clock():
+    """The wall clock inside compiled code (the opt-in per-trial time limit reads it).
+
+    Returns
+    -------
+    float
+        ``time.perf_counter()`` in seconds.
+    """
+    with numba.objmode(t="float64"):
+        t = time.perf_counter()
+    return t
 
 
 @numba.njit(cache=True, inline="always")
-def _config_collides(C, i, lengths, tables):
-    """Whether configuration C[i] collides (:func:`primsel.motion.collision.config_collides_q`)."""
-    return config_collides_q(
-        C[i], lengths, tables.cx, tables.cy, tables.r2, tables.link_obs, tables.link_cnt
-    )
+def _steps(C, s, resolution):
+    """Steps k of segment s of C: ``max(1, ceil(max_j |C[s+1, j] - C[s, j]| / e))``."""
+    d = 0.0
+    for j in range(C.shape[1]):
+        d = max(d, abs(C[s + 1, j] - C[s, j]))
+    return max(1, math.ceil(d / resolution))
 
 
 @numba.njit(cache=True, inline="always")
 def _restep(C, lo, hi, ks, resolution):
-    """Set ks[s] for segments lo..hi to their steps; return the change in their sum.
-
-    The operations of :func:`primsel.motion.collision.n_steps_q`, in the same order, so the
-    steps are equal.
-    """
+    """Set ks[s] for segments lo..hi to their steps; return the change in their sum."""
     dk = 0
-    nj = C.shape[1]
     for s in range(lo, hi + 1):
-        d = 0.0
-        for j in range(nj):
-            d = max(d, abs(C[s + 1, j] - C[s, j]))
-        k = max(1, math.ceil(d / resolution))
+        k = _steps(C, s, resolution)
         dk += k - ks[s]
         ks[s] = k
     return dk
 
 
 @numba.njit(cache=True)
-def _workspace(n, width, nj):
+def _workspace(robot, n, width, nj):
     """Per-thread workspace of trials on paths of up to ``n`` control points of ``nj`` joints.
 
-    ``(C, ks, col, dlo, dhi, ra, rb, e, Q, P, acc, gap, hit)``: control points (n, nj), the
-    per-segment steps, flags and interval bounds (n,), a displacement (nj,), and the batch
-    arrays for up to ``width`` configurations (Q (nj, width) float64 and
-    :func:`batch_workspace_n`).
+    ``(C, ks, col, dlo, dhi, ra, rb, e, Q, batch)``: control points (n, nj), the
+    per-segment steps, flags and interval bounds (n,), a displacement (nj,), the batch of up
+    to ``width`` configurations (nj, width) and the robot's batch workspace for it.
     """
-    P, acc, gap, hit = batch_workspace_n(nj, width)
     return (
         np.empty((n, nj)),
         np.empty(n, dtype=np.int64),
@@ -80,19 +99,17 @@ def _workspace(n, width, nj):
         np.empty(n, dtype=np.int64),
         np.empty(nj),
         np.empty((nj, width)),
-        P,
-        acc,
-        gap,
-        hit,
+        seam.batch_workspace(robot, width),
     )
 
 
 @numba.njit(cache=True)
-def _check_intervals(C, lo, hi, nint, ks, col, Q, P, acc, gap, hit, lengths, tables):
+def _check_intervals(robot, scene, C, lo, hi, nint, ks, col, Q, batch, hit):
     """Re-check the segments of intervals lo[j]..hi[j] (increasing, disjoint); update col.
 
-    Returns ``(checks, d_ncol)`` as the 4-link kernel's: the configurations
-    ``C[s] + (t / k) (C[s+1] - C[s])`` in the reference's arithmetic, checked in one batch.
+    The configurations ``C[s] + (t / k) (C[s+1] - C[s])``, t = 0 .. k - 1, of every segment
+    go into one batch. Returns ``(checks, d_ncol)``: the configurations checked and the
+    change in the number of colliding segments.
     """
     nj = C.shape[1]
     m = 0
@@ -107,7 +124,7 @@ def _check_intervals(C, lo, hi, nint, ks, col, Q, P, acc, gap, hit, lengths, tab
                 for t in range(1, k):
                     q[m + t] = a + (t / k) * d
             m += k
-    batch_collide_n(Q, m, lengths, tables, P, acc, gap, hit)
+    seam.batch_collides(robot, scene, Q, m, batch, hit)
     dn = 0
     i = 0
     for j in range(nint):
@@ -124,10 +141,10 @@ def _check_intervals(C, lo, hi, nint, ks, col, Q, P, acc, gap, hit, lengths, tab
 
 
 @numba.njit(cache=True, inline="always")
-def _shift(C, idx, w, e, joint_limit):
+def _shift(C, idx, w, e, lower, upper):
     """Add w * e to control point idx, clamped to the joint limits."""
     for j in range(e.shape[0]):
-        C[idx, j] = min(max(C[idx, j] + w * e[j], -joint_limit), joint_limit)
+        C[idx, j] = min(max(C[idx, j] + w * e[j], lower[j]), upper[j])
 
 
 @numba.njit(cache=True, inline="always")
@@ -145,27 +162,35 @@ def _draw(key, counter, sigma, e):
 
 
 @numba.njit(cache=True)
-def _initial_state(C, n, ks, col, work, lengths, tables, resolution):
+def _batch_for(robot, Q, batch, hit, width):
+    """A batch, its robot workspace and flags of at least ``width`` configurations."""
+    if width > Q.shape[1]:
+        Q = np.empty((Q.shape[0], width))
+        batch = seam.batch_workspace(robot, width)
+        hit = np.empty(width, dtype=np.bool_)
+    return Q, batch, hit
+
+
+@numba.njit(cache=True)
+def _initial_state(robot, scene, C, n, ks, col, work, hit, resolution):
     """Steps ``ks`` and flags ``col`` of the segments of C[:n]; ``(total, checks, ncol)``."""
     nseg = n - 1
     total = 1
     for i in range(nseg):
-        k = n_steps_q(C[i], C[i + 1], resolution)
+        k = _steps(C, i, resolution)
         ks[i] = k
         total += k
         col[i] = False
-    _C, _ks, _col, dlo, dhi, _ra, _rb, _e, Q, P, acc, gap, hit = work
-    if total > Q.shape[1]:
-        Q = np.empty((C.shape[1], total))
-        P, acc, gap, hit = batch_workspace_n(C.shape[1], total)
+    _C, _ks, _col, dlo, dhi, _ra, _rb, _e, Q, batch = work
+    Q, batch, hit = _batch_for(robot, Q, batch, hit, total)
     dlo[0] = 0
     dhi[0] = nseg - 1
-    checks, ncol = _check_intervals(C, dlo, dhi, 1, ks, col, Q, P, acc, gap, hit, lengths, tables)
+    checks, ncol = _check_intervals(robot, scene, C, dlo, dhi, 1, ks, col, Q, batch, hit)
     return total, checks, ncol
 
 
 @numba.njit(cache=True)
-def _rounds(C, n, key, total, checks, ncol, work, lengths, tables, settings):
+def _rounds(robot, scene, C, n, key, total, checks, ncol, work, hit, settings):
     """Rounds 1.. of a trial whose segment steps and flags are in ``work`` (see adapt_trial)."""
     resolution = settings.resolution
     sigma = settings.sigma
@@ -173,10 +198,10 @@ def _rounds(C, n, key, total, checks, ncol, work, lengths, tables, settings):
     merge_gap = settings.merge_gap
     max_rounds = settings.max_rounds
     length_cap = settings.length_cap
-    joint_limit = settings.joint_limit
+    lower = settings.lower
+    upper = settings.upper
     time_limit = settings.time_limit
-    _C, ks, col, dlo, dhi, ra, rb, e, Q, P, acc, gap, hit = work
-    nj = C.shape[1]
+    _C, ks, col, dlo, dhi, ra, rb, e, Q, batch = work
     nseg = n - 1
     taper = taper_w.shape[0] - 1
     t0 = wall_clock() if time_limit > 0 else 0.0
@@ -211,11 +236,11 @@ def _rounds(C, n, key, total, checks, ncol, work, lengths, tables, settings):
             lo = max(a - taper, 1)
             hi = min(b + taper, n - 2)
             for idx in range(lo, a):
-                _shift(C, idx, taper_w[a - idx], e, joint_limit)
+                _shift(C, idx, taper_w[a - idx], e, lower, upper)
             for idx in range(max(a, lo), min(b, hi) + 1):
-                _shift(C, idx, 1.0, e, joint_limit)
+                _shift(C, idx, 1.0, e, lower, upper)
             for idx in range(b + 1, hi + 1):
-                _shift(C, idx, taper_w[idx - b], e, joint_limit)
+                _shift(C, idx, taper_w[idx - b], e, lower, upper)
             # segments lo - 1 .. hi moved: extend the last dirty interval or start one
             if nd > 0 and lo - 1 <= dhi[nd - 1] + 1:
                 dhi[nd - 1] = max(dhi[nd - 1], hi)
@@ -232,10 +257,9 @@ def _rounds(C, n, key, total, checks, ncol, work, lengths, tables, settings):
         if total > cap:
             return False, r, checks, True, max_ratio
         if total > Q.shape[1]:  # the batch grows with the dense path (only without a tight cap)
-            Q = np.empty((nj, 2 * total))
-            P, acc, gap, hit = batch_workspace_n(nj, 2 * total)
+            Q, batch, hit = _batch_for(robot, Q, batch, hit, 2 * total)
         # d. re-check what moved
-        chk, dn = _check_intervals(C, dlo, dhi, nd, ks, col, Q, P, acc, gap, hit, lengths, tables)
+        chk, dn = _check_intervals(robot, scene, C, dlo, dhi, nd, ks, col, Q, batch, hit)
         checks += chk
         ncol += dn
         if ncol == 0:
@@ -246,22 +270,28 @@ def _rounds(C, n, key, total, checks, ncol, work, lengths, tables, settings):
 
 
 @numba.njit(cache=True)
-def adapt_trial_n(C, key, lengths, tables, settings):
-    """Run one adaptation trial in place on control points C of an n-link arm.
+def _ends_collide(robot, scene, C, n):
+    """Whether the start C[0] or the goal C[n - 1] collides."""
+    return seam.config_collides(robot, scene, C[0]) or seam.config_collides(robot, scene, C[n - 1])
+
+
+@numba.njit(cache=True)
+def adapt_trial(robot, scene, C, key, settings):
+    """Run one adaptation trial in place on control points C.
 
     Parameters
     ----------
+    robot : NamedTuple
+        The robot's kernel (:attr:`primsel.motion.adaptation.seam.LoopRobot.kernel`).
+    scene : NamedTuple
+        The problem's scene.
     C : numpy.ndarray
         (N, n) control points (the primitive path densified at e); overwritten with the
         final control points.
     key : numpy.uint64
         The trial's random key (:func:`primsel.motion.rng.trial_key`).
-    lengths : numpy.ndarray
-        Link lengths (n,).
-    tables : ObstacleTables
-        The obstacle tables of the problem (for these ``lengths``).
     settings : TrialSettings
-        The adaptation parameters.
+        The adaptation parameters and joint limits.
 
     Returns
     -------
@@ -269,33 +299,33 @@ def adapt_trial_n(C, key, lengths, tables, settings):
         ``(success, rounds, checks, cap_hit, max_length_ratio)``.
     """
     n = C.shape[0]
-    if _config_collides(C, 0, lengths, tables) or _config_collides(C, n - 1, lengths, tables):
+    if _ends_collide(robot, scene, C, n):
         return False, 0, np.int64(2), False, 1.0
-    work = _workspace(n, 2 * n + CHUNK, C.shape[1])
+    width = 2 * n + BATCH_MARGIN
+    work = _workspace(robot, n, width, C.shape[1])
+    hit = np.empty(width, dtype=np.bool_)
     total, checks, ncol = _initial_state(
-        C, n, work[1], work[2], work, lengths, tables, settings.resolution
+        robot, scene, C, n, work[1], work[2], work, hit, settings.resolution
     )
     if ncol == 0:
         return True, 0, np.int64(checks), False, 1.0
-    return _rounds(C, n, key, total, checks, ncol, work, lengths, tables, settings)
+    return _rounds(robot, scene, C, n, key, total, checks, ncol, work, hit, settings)
 
 
 @numba.njit(cache=True, parallel=True)
-def pairs_initially_free_n(pairs, paths, tables, lengths, resolution, free, endpoint_bad, checks):
+def pairs_initially_free(robot, pairs, paths, scenes, resolution, free, endpoint_bad, checks):
     """First collision check of every pair's densified path, in parallel over pairs.
-
-    The n-link form of :func:`primsel.motion.adaptation.kernel.pairs_initially_free`.
 
     Parameters
     ----------
+    robot : NamedTuple
+        The robot's kernel.
     pairs : Pairs
-        The pairs; ``prob`` and ``prim`` index ``tables`` and ``paths``.
+        The pairs; ``prob`` and ``prim`` index ``scenes`` and ``paths``.
     paths : PackedPaths
         The densified primitive paths, ``dense`` (N, n).
-    tables : ObstacleTables
-        The obstacle tables, stacked over problems.
-    lengths : numpy.ndarray
-        Link lengths (n,).
+    scenes : NamedTuple
+        The problems' scenes, stacked.
     resolution : float
         Discretisation resolution e.
     free, endpoint_bad : numpy.ndarray
@@ -307,43 +337,44 @@ def pairs_initially_free_n(pairs, paths, tables, lengths, resolution, free, endp
     pair_prim = pairs.prim
     dense = paths.dense
     offsets = paths.offsets
-    nj = lengths.shape[0]
+    nj = dense.shape[1]
     for p in numba.prange(pair_prob.shape[0]):
-        tp = tables_of(tables, pair_prob[p])
+        scene = seam.scene_of(robot, scenes, pair_prob[p])
         off = offsets[pair_prim[p]]
         n = offsets[pair_prim[p] + 1] - off
         C = dense[off : off + n]
-        bad = _config_collides(C, 0, lengths, tp) or _config_collides(C, n - 1, lengths, tp)
+        bad = _ends_collide(robot, scene, C, n)
         endpoint_bad[p] = bad
-        work = _workspace(n, 2 * n + CHUNK, nj)
-        _total, chk, ncol = _initial_state(C, n, work[1], work[2], work, lengths, tp, resolution)
+        width = 2 * n + BATCH_MARGIN
+        work = _workspace(robot, n, width, nj)
+        hit = np.empty(width, dtype=np.bool_)
+        _total, chk, ncol = _initial_state(
+            robot, scene, C, n, work[1], work[2], work, hit, resolution
+        )
         free[p] = (not bad) and ncol == 0
         checks[p] = chk
 
 
 @numba.njit(cache=True, parallel=True)
-def run_trials_n(trials, pairs, paths, tables, lengths, seed_k, settings, out):
-    """Run the adaptation trials ``trials`` of an n-link arm in parallel into ``out``.
-
-    The n-link form of :func:`primsel.motion.adaptation.kernel.run_trials` (same arguments
-    and outputs; ``paths.dense`` (N, n), ``lengths`` (n,)).
+def run_trials(robot, trials, pairs, paths, scenes, seed_k, settings, out):
+    """Run the adaptation trials ``trials`` in parallel, writing their outcomes to ``out``.
 
     Parameters
     ----------
+    robot : NamedTuple
+        The robot's kernel.
     trials : Trials
         The work items: pair index and trial index.
     pairs : Pairs
         The pairs; ``key_prob`` and ``key_prim`` key the random numbers with ``seed_k``.
     paths : PackedPaths
-        The densified primitive paths (each trial works on a copy).
-    tables : ObstacleTables
-        The obstacle tables, stacked over problems.
-    lengths : numpy.ndarray
-        Link lengths (n,).
+        The densified primitive paths, ``dense`` (N, n) (each trial works on a copy).
+    scenes : NamedTuple
+        The problems' scenes, stacked.
     seed_k : numpy.uint64
         The seed key (:func:`primsel.motion.rng.seed_key`).
     settings : TrialSettings
-        The adaptation parameters.
+        The adaptation parameters and joint limits.
     out : TrialOutcomes
         Outputs, one entry per work item.
     """
@@ -361,15 +392,16 @@ def run_trials_n(trials, pairs, paths, tables, lengths, seed_k, settings, out):
     pair_prob = pairs.prob
     key_prob = pairs.key_prob
     key_prim = pairs.key_prim
-    nj = lengths.shape[0]
+    nj = dense.shape[1]
     n_items = item_pair.shape[0]
     nmax = 2
     for j in range(offsets.shape[0] - 1):
         nmax = max(nmax, offsets[j + 1] - offsets[j])
-    width = int(min(settings.length_cap, 8.0) * nmax) + CHUNK
+    width = int(min(settings.length_cap, 8.0) * nmax) + BATCH_MARGIN
     n_blocks = (n_items + TRIAL_BLOCK - 1) // TRIAL_BLOCK
     for blk in numba.prange(n_blocks):
-        work = _workspace(nmax, width, nj)
+        work = _workspace(robot, nmax, width, nj)
+        hit = np.empty(width, dtype=np.bool_)
         C_all = work[0]
         ks = work[1]
         col = work[2]
@@ -389,13 +421,13 @@ def run_trials_n(trials, pairs, paths, tables, lengths, seed_k, settings, out):
             for i in range(n):
                 for c in range(nj):
                     C[i, c] = dense[off + i, c]
-            tp = tables_of(tables, pair_prob[p])
+            scene = seam.scene_of(robot, scenes, pair_prob[p])
             if p != cached:  # the start, goal and first check are the same for every trial
                 cached = p
-                bad = _config_collides(C, 0, lengths, tp) or _config_collides(C, n - 1, lengths, tp)
+                bad = _ends_collide(robot, scene, C, n)
                 if not bad:
                     total0, checks0, ncol0 = _initial_state(
-                        C, n, ks, col, work, lengths, tp, settings.resolution
+                        robot, scene, C, n, ks, col, work, hit, settings.resolution
                     )
                     for i in range(n - 1):
                         init_ks[i] = ks[i]
@@ -411,12 +443,10 @@ def run_trials_n(trials, pairs, paths, tables, lengths, seed_k, settings, out):
             else:
                 key = trial_key(seed_k, key_prob[p], key_prim[p], item_trial[it])
                 ok, rounds, chk, caphit, ratio = _rounds(
-                    C, n, key, total0, checks0, ncol0, work, lengths, tp, settings
+                    robot, scene, C, n, key, total0, checks0, ncol0, work, hit, settings
                 )
             if ok:  # success is decided at e; whether the whole motion is free is reported
-                out_certified[it] = path_certified(
-                    C, lengths, tp.cx, tp.cy, tp.r2, tp.link_obs, tp.link_cnt
-                )
+                out_certified[it] = seam.path_certified(robot, scene, C)
             out_success[it] = ok
             out_rounds[it] = rounds
             out_checks[it] = chk
