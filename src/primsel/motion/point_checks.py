@@ -109,6 +109,17 @@ def _is_point(robot) -> bool:
     return seam.is_robot(robot, PointDiscKernel)
 
 
+@overload(seam.n_joints)
+def _n_joints(robot):
+    if _is_point(robot):
+
+        def impl(robot):
+            return 2
+
+        return impl
+    return None
+
+
 @overload(seam.scene_of)
 def _scene_of(robot, scenes, i):
     if _is_point(robot):

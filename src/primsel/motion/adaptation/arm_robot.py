@@ -56,6 +56,23 @@ def _is_arm(robot) -> bool:
     return seam.is_robot(robot, PlanarArm4Kernel) or seam.is_robot(robot, PlanarArmKernel)
 
 
+@overload(seam.n_joints)
+def _n_joints(robot):
+    if seam.is_robot(robot, PlanarArm4Kernel):
+
+        def impl4(robot):
+            return 4
+
+        return impl4
+    if seam.is_robot(robot, PlanarArmKernel):
+
+        def impl(robot):
+            return robot.lengths.shape[0]
+
+        return impl
+    return None
+
+
 @overload(seam.scene_of)
 def _scene_of(robot, scenes, i):
     if _is_arm(robot):

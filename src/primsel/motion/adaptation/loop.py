@@ -62,20 +62,28 @@ def wall_clock():
 
 
 @numba.njit(cache=True, inline="always")
-def _steps(C, s, resolution):
+def _steps(robot, C, s, resolution):
     """Steps k of segment s of C: ``max(1, ceil(max_j |C[s+1, j] - C[s, j]| / e))``."""
     d = 0.0
-    for j in range(C.shape[1]):
+    for j in range(seam.n_joints(robot)):
         d = max(d, abs(C[s + 1, j] - C[s, j]))
     return max(1, math.ceil(d / resolution))
 
 
 @numba.njit(cache=True, inline="always")
-def _restep(C, lo, hi, ks, resolution):
-    """Set ks[s] for segments lo..hi to their steps; return the change in their sum."""
+def _restep(robot, C, lo, hi, ks, resolution):
+    """Set ks[s] for segments lo..hi to their steps (those of :func:`_steps`); return the
+    change in their sum. Unsigned row indices: numba then omits the negative-index
+    wraparound in the loop of every round."""
     dk = 0
-    for s in range(lo, hi + 1):
-        k = _steps(C, s, resolution)
+    base = np.uint64(lo)
+    one = np.uint64(1)
+    for j in range(hi - lo + 1):
+        s = base + np.uint64(j)
+        d = 0.0
+        for c in range(seam.n_joints(robot)):
+            d = max(d, abs(C[s + one, c] - C[s, c]))
+        k = max(1, math.ceil(d / resolution))
         dk += k - ks[s]
         ks[s] = k
     return dk
@@ -111,18 +119,20 @@ def _check_intervals(robot, scene, C, lo, hi, nint, ks, col, Q, batch, hit):
     go into one batch. Returns ``(checks, d_ncol)``: the configurations checked and the
     change in the number of colliding segments.
     """
-    nj = C.shape[1]
+    nj = seam.n_joints(robot)
     m = 0
     for j in range(nint):
         for s in range(lo[j], hi[j] + 1):
             k = ks[s]
-            for c in range(nj):  # joint by joint: contiguous writes into row c of Q
-                q = Q[c]
-                a = C[s, c]
-                d = C[s + 1, c] - a
-                q[m] = a
-                for t in range(1, k):
-                    q[m + t] = a + (t / k) * d
+            # configuration by configuration, all joints of each (at a fixed n the inner
+            # loop unrolls; indexing Q itself, since a row view per joint and segment
+            # would cost a reference count each)
+            for c in range(nj):
+                Q[c, m] = C[s, c]
+            for t in range(1, k):
+                f = t / k
+                for c in range(nj):
+                    Q[c, m + t] = C[s, c] + f * (C[s + 1, c] - C[s, c])
             m += k
     seam.batch_collides(robot, scene, Q, m, batch, hit)
     dn = 0
@@ -141,16 +151,16 @@ def _check_intervals(robot, scene, C, lo, hi, nint, ks, col, Q, batch, hit):
 
 
 @numba.njit(cache=True, inline="always")
-def _shift(C, idx, w, e, lower, upper):
+def _shift(robot, C, idx, w, e, lower, upper):
     """Add w * e to control point idx, clamped to the joint limits."""
-    for j in range(e.shape[0]):
+    for j in range(seam.n_joints(robot)):
         C[idx, j] = min(max(C[idx, j] + w * e[j], lower[j]), upper[j])
 
 
 @numba.njit(cache=True, inline="always")
-def _draw(key, counter, sigma, e):
+def _draw(robot, key, counter, sigma, e):
     """The displacement of one range into e (the draw rule, module docstring); new counter."""
-    nj = e.shape[0]
+    nj = seam.n_joints(robot)
     two = np.uint64(2)
     for p in range((nj + 1) // 2):
         z0, z1 = normal_pair(key, counter)
@@ -177,7 +187,7 @@ def _initial_state(robot, scene, C, n, ks, col, work, hit, resolution):
     nseg = n - 1
     total = 1
     for i in range(nseg):
-        k = _steps(C, i, resolution)
+        k = _steps(robot, C, i, resolution)
         ks[i] = k
         total += k
         col[i] = False
@@ -230,17 +240,17 @@ def _rounds(robot, scene, C, n, key, total, checks, ncol, work, hit, settings):
         # b. one tapered displacement per range
         nd = 0
         for j in range(nr):
-            counter = _draw(key, counter, sigma, e)
+            counter = _draw(robot, key, counter, sigma, e)
             a = ra[j]
             b = rb[j]
             lo = max(a - taper, 1)
             hi = min(b + taper, n - 2)
             for idx in range(lo, a):
-                _shift(C, idx, taper_w[a - idx], e, lower, upper)
+                _shift(robot, C, idx, taper_w[a - idx], e, lower, upper)
             for idx in range(max(a, lo), min(b, hi) + 1):
-                _shift(C, idx, 1.0, e, lower, upper)
+                _shift(robot, C, idx, 1.0, e, lower, upper)
             for idx in range(b + 1, hi + 1):
-                _shift(C, idx, taper_w[idx - b], e, lower, upper)
+                _shift(robot, C, idx, taper_w[idx - b], e, lower, upper)
             # segments lo - 1 .. hi moved: extend the last dirty interval or start one
             if nd > 0 and lo - 1 <= dhi[nd - 1] + 1:
                 dhi[nd - 1] = max(dhi[nd - 1], hi)
@@ -250,7 +260,7 @@ def _rounds(robot, scene, C, n, key, total, checks, ncol, work, hit, settings):
                 nd += 1
         # c. re-discretise what moved; length cap
         for j in range(nd):
-            total += _restep(C, dlo[j], dhi[j], ks, resolution)
+            total += _restep(robot, C, dlo[j], dhi[j], ks, resolution)
         ratio = total / n0
         if ratio > max_ratio:
             max_ratio = ratio
@@ -302,7 +312,7 @@ def adapt_trial(robot, scene, C, key, settings):
     if _ends_collide(robot, scene, C, n):
         return False, 0, np.int64(2), False, 1.0
     width = 2 * n + BATCH_MARGIN
-    work = _workspace(robot, n, width, C.shape[1])
+    work = _workspace(robot, n, width, seam.n_joints(robot))
     hit = np.empty(width, dtype=np.bool_)
     total, checks, ncol = _initial_state(
         robot, scene, C, n, work[1], work[2], work, hit, settings.resolution
@@ -337,7 +347,7 @@ def pairs_initially_free(robot, pairs, paths, scenes, resolution, free, endpoint
     pair_prim = pairs.prim
     dense = paths.dense
     offsets = paths.offsets
-    nj = dense.shape[1]
+    nj = seam.n_joints(robot)
     for p in numba.prange(pair_prob.shape[0]):
         scene = seam.scene_of(robot, scenes, pair_prob[p])
         off = offsets[pair_prim[p]]
@@ -392,7 +402,7 @@ def run_trials(robot, trials, pairs, paths, scenes, seed_k, settings, out):
     pair_prob = pairs.prob
     key_prob = pairs.key_prob
     key_prim = pairs.key_prim
-    nj = dense.shape[1]
+    nj = seam.n_joints(robot)
     n_items = item_pair.shape[0]
     nmax = 2
     for j in range(offsets.shape[0] - 1):

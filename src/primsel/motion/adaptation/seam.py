@@ -2,7 +2,7 @@
 
 The trial loop (:mod:`primsel.motion.adaptation.loop`) is written once, for any robot whose
 configurations are vectors of n joints. Everything it asks of the robot goes through the
-five operations below. Each is a stub that a robot implements for its own kernel type with
+six operations below. Each is a stub that a robot implements for its own kernel type with
 ``numba.extending.overload`` (see :func:`is_robot`); numba then compiles the loop once per
 robot type, with the robot's operations inlined, and caches it (the package's source-keyed
 cache, :mod:`primsel.compiled`, starts afresh when any compiled module changes).
@@ -47,6 +47,19 @@ def is_robot(robot_type, kernel_class) -> bool:
     return (
         isinstance(robot_type, types.BaseNamedTuple) and robot_type.instance_class is kernel_class
     )
+
+
+def n_joints(robot):
+    """The configuration's dimension n, as a compile-time constant where the robot fixes it.
+
+    A robot whose kernel type fixes n (the paper's 4-link arm) returns a literal, so the
+    loop's per-joint loops are unrolled; others return n from their arrays.
+
+    Returns
+    -------
+    int
+    """
+    raise NotImplementedError("a compiled robot operation: call it from numba code")
 
 
 def scene_of(robot, scenes, i):
@@ -157,6 +170,7 @@ __all__ = [
     "batch_workspace",
     "config_collides",
     "is_robot",
+    "n_joints",
     "path_certified",
     "scene_of",
 ]
