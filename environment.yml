@@ -1,5 +1,6 @@
-# Conda environment with the runtime versions of requirements.txt: the jobs' environment
-# (rules' `conda:`, with --use-conda) and a conda user's environment for the study.
+# Conda environment with the runtime pins of requirements.txt (its pip list is that file's,
+# checked by tests/test_packaging.py): the jobs' environment (rules' `conda:`, with
+# --use-conda) and a conda user's environment for the study.
 # Development tools are not here: pip install -r requirements-dev.txt for tests and lint.
 # conda env create -f environment.yml && conda activate primsel && pip install --no-deps -e .
 name: primsel
@@ -17,6 +18,7 @@ dependencies:
       - ompl==2.0.1
       - scikit-learn==1.9.1
       - threadpoolctl==3.8.0
+      - jsonschema==4.26.0
       - pyyaml==6.0.4
       - snakemake==9.27.1
       - snakemake-executor-plugin-cluster-generic==1.0.9
