@@ -1,10 +1,10 @@
 """The package's own import graph, read from its source without importing anything.
 
-The workflow lists, as inputs of every job, the files of the package modules the job runs,
-so that editing a module reruns exactly the jobs that execute it (Snakemake tracks only the
-script named in ``script:``). The list is the transitive closure of a module's ``primsel``
-imports, found here from the source text, so it cannot drift from the code. The same graph
-backs the structural tests (no import cycles).
+The workflow gives every job, as one input, a code stamp of the package modules the job runs
+(:func:`write_code_stamp`), so that editing a module reruns exactly the jobs that execute it
+(Snakemake tracks only the script named in ``script:``). The modules are the transitive
+closure of the job's ``primsel`` imports, found here from the source text, so they cannot
+drift from the code. The same graph backs the structural tests (no import cycles).
 
 Package ``__init__`` modules count as a dependency only when they are imported by name
 (``from primsel.selection import make_learner``), not as parents of a submodule: they hold
@@ -14,8 +14,11 @@ re-exports, and counting them would make every learner depend on every other.
 from __future__ import annotations
 
 import ast
+import hashlib
 from functools import cache
 from pathlib import Path
+
+from primsel.io import atomic_path
 
 PACKAGE_DIR = Path(__file__).resolve().parent
 PACKAGE = "primsel"
@@ -155,8 +158,8 @@ def closure(*names: str) -> list[str]:
     return sorted(seen)
 
 
-def module_files(*names: str) -> list[str]:
-    """Source files of ``closure(*names)``, as strings (workflow inputs).
+def code_stamp(*names: str) -> tuple[str, str]:
+    """Name and text of the code stamp of ``closure(*names)``.
 
     Parameters
     ----------
@@ -165,10 +168,58 @@ def module_files(*names: str) -> list[str]:
 
     Returns
     -------
-    list of str
-        Absolute file paths, in the sorted order of the module names.
+    name : str
+        ``<16 hex digits>.txt``, from the SHA-256 of the closure's sorted module names: one
+        name per distinct closure, the same wherever the package is installed.
+    text : str
+        One line per module of the closure: the SHA-256 of its file's bytes and its path
+        relative to the package's parent folder, sorted by module name.
     """
-    return [str(module_path(m)) for m in closure(*names)]
+    modules = closure(*names)
+    key = hashlib.sha256("\n".join(modules).encode()).hexdigest()[:16]
+    lines = [
+        "# primsel modules one job runs, with the SHA-256 of each file "
+        "(primsel.codebase.write_code_stamp)",
+    ]
+    for m in modules:
+        path = module_path(m)
+        digest = hashlib.sha256(path.read_bytes()).hexdigest()
+        lines.append(f"{digest}  {path.relative_to(PACKAGE_DIR.parent).as_posix()}")
+    return f"{key}.txt", "\n".join(lines) + "\n"
+
+
+def write_code_stamp(folder, *names: str) -> str:
+    """Write the code stamp of ``closure(*names)`` into ``folder``, if its text changed.
+
+    A job that takes the stamp as its one code input reruns, by Snakemake's modification-time
+    rule, exactly when a module it runs changes: the file is rewritten only then (atomically,
+    so a concurrent reader never sees half of it), and left untouched otherwise. A stamp whose
+    text changes and changes back is newer but equal to its recorded checksum, which
+    Snakemake does not count as a change.
+
+    Parameters
+    ----------
+    folder : str or path-like
+        Folder of the stamps (created if missing), relative to the working directory or
+        absolute.
+    *names : str
+        Dotted module names of the package.
+
+    Returns
+    -------
+    str
+        The stamp's path: ``folder`` joined with its name (:func:`code_stamp`).
+    """
+    name, text = code_stamp(*names)
+    path = Path(folder) / name
+    try:
+        unchanged = path.read_text() == text
+    except FileNotFoundError:
+        unchanged = False
+    if not unchanged:
+        with atomic_path(path) as tmp:
+            tmp.write_text(text)
+    return str(path)
 
 
 def import_cycles() -> list[list[str]]:

@@ -35,7 +35,8 @@ def limit_threads(n_threads: int) -> None:
 def setup_logging(log_path: str | Path | None = None, level: int = logging.INFO) -> logging.Logger:
     """Log to ``log_path`` (a job's log file) and to stderr.
 
-    Replaces any handlers already configured on the root logger.
+    Replaces any handlers already configured on the root logger. The first line names the
+    folder the package was imported from, so a job's log shows which code it ran.
 
     Parameters
     ----------
@@ -59,4 +60,6 @@ def setup_logging(log_path: str | Path | None = None, level: int = logging.INFO)
         handlers=handlers,
         force=True,
     )
-    return logging.getLogger("primsel")
+    log = logging.getLogger("primsel")
+    log.info("primsel imported from %s", Path(__file__).resolve().parent)
+    return log

@@ -79,7 +79,7 @@ def test_cluster_run_equals_the_local_run(small_reference, tmp_path):
     for jobid in submitted:
         exit_file = state / f"{jobid}.exit"
         assert exit_file.read_text().strip() == "0", (state / f"{jobid}.log").read_text()
-        # the job's own Snakemake read the package from the copy in its environment
+        # the job ran the package of the copy in its environment (its log names it)
         assert env["PYTHONPATH"] in (state / f"{jobid}.log").read_text()
 
     assert len(result_files(cluster)) > 60

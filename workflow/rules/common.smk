@@ -1,6 +1,7 @@
 # Config validation and helpers shared by all stages.
 
 import sys
+from functools import cache
 from pathlib import Path
 
 import yaml
@@ -41,21 +42,28 @@ except ConfigError as err:
 
 
 ENV_FILE = "../../environment.yml"
-# Snakemake tracks only the script named in `script:`; every rule also takes the package
-# modules it runs as inputs (with everything they import, read from the source by
-# primsel.codebase), so editing a learner reruns exactly that learner's jobs.
-from primsel.codebase import module_files  # noqa: E402
+# Snakemake tracks only the script named in `script:`; every rule also takes, as one input,
+# the code stamp of the package modules it runs (with everything they import, read from the
+# source by primsel.codebase): a file per distinct module set with the hash of each module,
+# rewritten at parse time only when one changes, so editing a learner reruns exactly that
+# learner's jobs, and the scheduler sizes one file per job instead of every module.
+from primsel.codebase import write_code_stamp  # noqa: E402
 from primsel.selection.registry import entry as selector_entry  # noqa: E402
 
+CODE_STAMPS = "results/code"
 
+
+@cache
 def pkg(*modules):
-    """Files of package modules (dotted, below ``primsel``: ``"motion.study"``), with every
-    package module they import, plus the shared job helpers."""
-    return module_files(*(f"primsel.{m}" for m in ("io", "runtime", *modules)))
+    """The code stamp (``results/code/<key>.txt``) of package modules (dotted, below
+    ``primsel``: ``"motion.study"``), with every package module they import, plus the
+    shared job helpers."""
+    names = sorted({f"primsel.{m}" for m in ("io", "runtime", *modules)})
+    return write_code_stamp(CODE_STAMPS, *names)
 
 
 def learner_code(*learners, extra=()):
-    """Package files the fit of the given selectors runs (and of ``extra`` modules)."""
+    """The code stamp of the fit of the given selectors (and of ``extra`` modules)."""
     mods = [selector_entry(name).module.removeprefix("primsel.") for name in learners]
     return pkg("selection.nearfar", "selection.evaluation", *mods, *extra)
 
