@@ -3,6 +3,7 @@
 import copy
 from pathlib import Path
 
+import jsonschema
 import pytest
 import yaml
 
@@ -233,3 +234,98 @@ def test_the_shipped_difficulty_levels_pass_and_validate_against_the_schema():
     check_config(copy.deepcopy(FULL))
     assert not unknown_keys(FULL, SCHEMA)
     assert set(FULL["difficulty"]["levels"]) >= {"paper"}
+
+
+# --------------------------------------------------------------------------- bad configs
+
+
+def merged(base: dict, override: dict) -> dict:
+    """``base`` updated by ``override``, nested keys merged (as Snakemake's --configfile)."""
+    out = copy.deepcopy(base)
+    for key, value in override.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merged(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def workflow_error(cfg: dict) -> str | None:
+    """The message the workflow stops with, by its checks in common.smk's order: unknown
+    keys, the schema, then :func:`check_config`; None if the config passes them all."""
+    found = unknown_keys(cfg, SCHEMA)
+    if found:
+        return "\n".join(f"invalid config: {line}" for line in found)
+    if list(jsonschema.Draft202012Validator(SCHEMA).iter_errors(cfg)):
+        return describe_schema_errors(cfg, SCHEMA)
+    try:
+        check_config(cfg)
+    except ConfigError as err:
+        return f"invalid config: {err}"
+    return None
+
+
+def test_the_tiny_config_passes_every_check():
+    assert workflow_error(tiny()) is None
+
+
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        ({"synthetc": {"seeds": [1]}}, "synthetc: unknown key; did you mean: synthetic?"),
+        (
+            {"motion": {"pools": {"libary": 3}}},
+            "motion.pools.libary: unknown key; did you mean: library?",
+        ),
+        (
+            {"synthetic": {"datasets": {"basic": {"noise_dim": 2}}}},
+            "synthetic.datasets.basic.noise_dim: unknown key; did you mean: noise_dims?",
+        ),
+        (
+            {"sweeps": {"eps": {"learner": ["random"]}}},
+            "sweeps.eps.learner: unknown key; did you mean: learners?",
+        ),
+        (
+            {"motion": {"baselines": {"lightning": {"n_candidate": 4}}}},
+            "motion.baselines.lightning.n_candidate: unknown parameter; "
+            "did you mean: n_candidates?",
+        ),
+    ],
+    ids=["top-level", "section", "dataset-entry", "sweep-entry", "baseline-parameter"],
+)
+def test_a_misspelt_key_in_an_override_is_named_with_its_close_match(override, message):
+    assert f"invalid config: {message}" in workflow_error(merged(TINY, override))
+
+
+@pytest.mark.parametrize(
+    "mutate, key",
+    [
+        (lambda c: c["synthetic"].update(n_primitives=-3), "n_primitives"),
+        (lambda c: c["synthetic"].update(seeds="zero"), "seeds"),
+        (lambda c: c["near_far"].update(eps=-0.1), "eps"),
+        (lambda c: c["synthetic"]["datasets"]["basic"].update(alpha=0), "alpha"),
+        (lambda c: c["synthetic"]["datasets"]["basic"].update(n_train=0), "n_train"),
+        (lambda c: c.update(learners=["random", "lmnn"]), "learners"),
+        (lambda c: c["synthetic"]["tables"].update(table1_synthetic=["basic", "nosiy"]), "nosiy"),
+        (lambda c: c["learner_params"]["lmnn_global"].update(mu_typo=1), "mu_typo"),
+        (lambda c: c["synthetic"]["datasets"]["basic"].update(n_test=0), "n_test"),
+        (lambda c: c["motion"]["pools"].update(library=50), "library_candidates"),
+        (lambda c: c["motion"]["planning"].update(time_limit_s=0), "time_limit_s"),
+        (lambda c: c["motion"].update(edges_per_problem=9), "edges_per_problem"),
+        (lambda c: c["motion"]["adapt"].update(n_trials=0), "n_trials"),
+        (lambda c: c["sweeps"]["eps"].update(param="epsilon"), "param"),
+        (lambda c: c["sweeps"]["eps"].update(values="0.1,0.2"), "values"),
+        (lambda c: c["motion"]["scaling"].update(sizes=[3, 40]), "motion.scaling.sizes"),
+        (lambda c: c["motion"]["online"].update(n_problems=0), "n_problems"),
+        (lambda c: c["motion"]["online"].update(n_problems=50), "motion.online.n_problems"),
+        (lambda c: c["motion_sweeps"]["adapt_budget"].update(param="budget"), "param"),
+        (lambda c: c["motion_sweeps"]["adapt_budget"].update(n_test=99), "n_test"),
+        (lambda c: c["motion_sweeps"]["adapt_budget"].update(values=[2.5]), "integers"),
+        (lambda c: c["motion_sweeps"].update(eps=c["motion_sweeps"]["adapt_budget"]), "taken"),
+    ],
+)
+def test_an_invalid_value_is_named_by_its_key(mutate, key):
+    cfg = tiny()
+    mutate(cfg)
+    error = workflow_error(cfg)
+    assert error is not None and key in error

@@ -29,7 +29,8 @@ def built(tmp_path_factory):
 @pytest.fixture(scope="session")
 def small_reference(tmp_path_factory):
     """The small study (``small_config``), built once by a plain local run: the reference
-    the cluster and the kill/resume tests compare against.
+    the cluster and the kill/resume tests compare against, and the start of the difficulty
+    study's build (which copies it; tests never change it).
 
     Returns the work folder and the environment its jobs ran in (a private package copy,
     which the tests give their own runs, so all compared runs import the same code).

@@ -6,15 +6,17 @@ at the difficulty study's own pools, and a 5-link arm among cluttered discs.
 
 import copy
 import json
+import shutil
 
 import numpy as np
 import pandas as pd
 import pytest
 import yaml
 
-from workflow.utils import REPO, make_workdir, planned_jobs, run_snakemake, small_config
+from workflow.utils import REPO, planned_jobs, run_snakemake, small_config, write_config
 
-pytestmark = pytest.mark.workflow
+# built once, on the small reference run (conftest.py): by the worker that builds that
+pytestmark = [pytest.mark.workflow, pytest.mark.xdist_group("small_build")]
 
 TINY = yaml.safe_load((REPO / "tests" / "data" / "tiny_config.yaml").read_text())
 
@@ -24,8 +26,11 @@ def load(path):
         return {k: z[k] for k in z.files}
 
 
-@pytest.fixture(scope="module")
-def study(tmp_path_factory):
+@pytest.fixture(scope="session")
+def study(small_reference, tmp_path_factory):
+    """The difficulty study, built in a copy of the small reference run with the levels and a
+    second predictor added (the main study's files are the reference's, not built again)."""
+    reference, _ = small_reference
     cfg = small_config(copy.deepcopy(TINY))
     cfg["predictors"] = ["constant", "cost_pairwise"]
     cfg["learner_params"]["cost_pairwise"] = TINY["learner_params"]["cost_pairwise"]
@@ -63,7 +68,9 @@ def study(tmp_path_factory):
             "equal_length_planners": ["prmstar", "bitstar"],
         },
     }
-    work = make_workdir(tmp_path_factory.mktemp("difficulty"), cfg)
+    work = tmp_path_factory.mktemp("difficulty") / "work"
+    shutil.copytree(reference, work, symlinks=True)  # file times kept: nothing is stale
+    write_config(work, cfg)
     default_jobs = planned_jobs(work)
     run_snakemake(work, "difficulty")
     return work, cfg, default_jobs

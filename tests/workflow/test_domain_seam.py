@@ -16,7 +16,8 @@ import yaml
 from primsel.config_checks import ConfigError, check_motion_sweeps
 from workflow.utils import REPO, make_workdir, run_snakemake, small_config
 
-pytestmark = pytest.mark.workflow
+# the study is built once, by the worker that runs all of its users
+pytestmark = [pytest.mark.workflow, pytest.mark.xdist_group("point_build")]
 
 TINY = yaml.safe_load((REPO / "tests" / "data" / "tiny_config.yaml").read_text())
 START, GOAL = [-1.0, -0.2], [1.0, 0.3]
@@ -37,7 +38,7 @@ def load(path):
         return {k: z[k] for k in z.files}
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="session")
 def point_study(tmp_path_factory):
     cfg = small_config(copy.deepcopy(TINY))
     m = cfg["motion"]

@@ -181,43 +181,6 @@ def test_changing_eps_reruns_the_split_and_what_depends_on_it(built):
     assert ("sweep_cell", "sweep=adapt_budget, cell=max_rounds~5") in jobs
 
 
-@pytest.mark.parametrize(
-    "mutate, key",
-    [
-        (lambda c: c["synthetic"].update(n_primitives=-3), "n_primitives"),
-        (lambda c: c["synthetic"].update(seeds="zero"), "seeds"),
-        (lambda c: c["near_far"].update(eps=-0.1), "eps"),
-        (lambda c: c["synthetic"]["datasets"]["basic"].update(alpha=0), "alpha"),
-        (lambda c: c["synthetic"]["datasets"]["basic"].update(n_train=0), "n_train"),
-        (lambda c: c.update(learners=["random", "lmnn"]), "learners"),
-        (lambda c: c["synthetic"]["tables"].update(table1_synthetic=["basic", "nosiy"]), "nosiy"),
-        (lambda c: c["learner_params"]["lmnn_global"].update(mu_typo=1), "mu_typo"),
-        (lambda c: c["synthetic"]["datasets"]["basic"].update(n_test=0), "n_test"),
-        (lambda c: c["motion"]["pools"].update(library=50), "library_candidates"),
-        (lambda c: c["motion"]["planning"].update(time_limit_s=0), "time_limit_s"),
-        (lambda c: c["motion"].update(edges_per_problem=9), "edges_per_problem"),
-        (lambda c: c["motion"]["adapt"].update(n_trials=0), "n_trials"),
-        (lambda c: c["sweeps"]["eps"].update(param="epsilon"), "param"),
-        (lambda c: c["sweeps"]["eps"].update(values="0.1,0.2"), "values"),
-        (lambda c: c["motion"]["scaling"].update(sizes=[3, 40]), "motion.scaling.sizes"),
-        (lambda c: c["motion"]["online"].update(n_problems=0), "n_problems"),
-        (lambda c: c["motion"]["online"].update(n_problems=50), "motion.online.n_problems"),
-        (lambda c: c["motion_sweeps"]["adapt_budget"].update(param="budget"), "param"),
-        (lambda c: c["motion_sweeps"]["adapt_budget"].update(n_test=99), "n_test"),
-        (lambda c: c["motion_sweeps"]["adapt_budget"].update(values=[2.5]), "integers"),
-        (lambda c: c["motion_sweeps"].update(eps=c["motion_sweeps"]["adapt_budget"]), "taken"),
-    ],
-)
-def test_invalid_config_fails_before_any_job_with_the_key(tmp_path, mutate, key):
-    cfg = copy.deepcopy(TINY)
-    mutate(cfg)
-    work = make_workdir(tmp_path, cfg)
-    proc = run_snakemake(work, check=False)
-    assert proc.returncode != 0
-    assert key in proc.stdout + proc.stderr
-    assert not (work / "results").exists()
-
-
 def test_sweep_table_and_adding_a_value_runs_only_its_cell(built):
     table = pd.read_csv(built / "results" / "sweeps" / "eps" / "table.csv")
     assert sorted(table["value"].unique()) == [0.0, 0.2]

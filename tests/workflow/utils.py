@@ -15,6 +15,9 @@ import yaml
 
 REPO = Path(__file__).resolve().parents[2]
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
+# A guard against a hung run, not a speed limit: a tiny build on a loaded 2-core machine
+# takes far longer than on an idle one, and tests must not fail because a machine is slow.
+RUN_TIMEOUT_S = 2 * 3600
 
 
 def make_workdir(tmp: Path, config: dict | Path) -> Path:
@@ -55,7 +58,7 @@ def run_snakemake(
         env=env,
         capture_output=True,
         text=True,
-        timeout=900,
+        timeout=RUN_TIMEOUT_S,
     )
     if check and proc.returncode != 0:
         raise AssertionError(f"snakemake failed ({proc.returncode}):\n{proc.stdout}\n{proc.stderr}")
