@@ -242,7 +242,8 @@ motion:
   # Library-size scaling (not from the paper): a size-s library is the first s primitives of
   # one planned pool, so no problem is planned twice; each size gets its own training edges
   # (edges_per_problem of its s primitives) and the test costs of its s columns.
-  # One folder per size: results/sweeps/library_size/size~{s}/.
+  # One motion setting per size (results/motion/settings.md names its folders); the table
+  # and figure: results/sweeps/library_size/.
   scaling:
     sizes: [25, 50, 100, 200]
   # The measured online pipeline (not from the paper): on the first n_problems test problems,
@@ -262,8 +263,9 @@ motion:
 # motion.planning says, training problems x motion.edges_per_problem edges, every test
 # problem against every primitive at the study's round budget (motion.adapt), n_trials
 # trials per pair, the learners and predictors above with the Table III baselines.
-# Results: results/difficulty/{level}/seed{seed}/ (the study's first seed), the combined
-# results/difficulty/table.csv.
+# Results: each level is a motion setting (results/motion/settings.md names its folders),
+# its online comparison in results/difficulty/{level}/seed{seed}/ (the study's first
+# seed), the combined results/difficulty/table.csv.
 difficulty:
   levels:
     # main_study: true makes a level the main study itself (its first seed's library, costs,

@@ -5,13 +5,17 @@ The evidence behind docs/predictors.md ("Why one boosted model per primitive"); 
 run, from the repository root:
 
     OMP_NUM_THREADS=1 .venv/bin/python analysis/boosted_variants.py \
-        results/motion/seed0/data.npz results/synthetic/high_warp/seed0/data.npz
+        results/motion/data/<key>/data.npz results/synthetic/high_warp/seed0/data.npz
+
+(<key>: the main study's data folder, in results/motion/settings.md; without arguments the
+main study's first seed of config.yaml and two synthetic datasets.)
 """
 
 import sys
 import time
 
 import numpy as np
+import yaml
 from sklearn.ensemble import HistGradientBoostingRegressor
 
 from primsel.selection.cost_predictors import (
@@ -137,8 +141,12 @@ def measure(path):
 
 
 if __name__ == "__main__":
+    from primsel.study_settings import resolve
+
+    config = yaml.safe_load(open("config.yaml"))
+    first = resolve(config)["settings"][f"motion/seed{config['motion']['seeds'][0]}"]
     paths = sys.argv[1:] or [
-        "results/motion/seed0/data.npz",
+        f"results/motion/data/{first['data']}/data.npz",
         "results/synthetic/high_warp/seed0/data.npz",
         "results/synthetic/edges5/seed0/data.npz",
     ]

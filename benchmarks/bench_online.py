@@ -5,7 +5,8 @@ PRM* to a fixed roadmap size (``termination="vertices"``), ``--problems`` new pr
 the study's sampler, and the selectors that need no training data: random, Euclidean on the
 problem features, Lightning (10 random candidates, fewest invalid states), the full scan,
 and the oracle (argmin of the failure rates measured here over 100 trials, a bound no
-selector beats in expectation).  With ``--data results/motion/seed0/data.npz`` the study's
+selector beats in expectation).  With ``--data results/motion/data/KEY/data.npz`` (KEY: the
+main study's data folder, named in results/motion/settings.md) the study's
 library and test problems are used instead, with every learner saved beside it
 (``<dir>/<learner>/model.npz``).
 
@@ -16,7 +17,7 @@ paper's baseline, 1 s) and RRTConnect to the first solution (capped at ``--rrt-c
 Usage::
 
     .venv/bin/python benchmarks/bench_online.py [--library 20] [--problems 20] [--plan-time 1]
-    .venv/bin/python benchmarks/bench_online.py --data results/motion/seed0/data.npz --problems 50
+    .venv/bin/python benchmarks/bench_online.py --data results/motion/data/KEY/data.npz
 
 Prints, per method: success, fallback rate, median / mean seconds per problem of selection,
 adaptation and fallback, total time (median, mean, p10-p90), speedup (ratio of mean times)

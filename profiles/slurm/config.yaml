@@ -26,17 +26,8 @@ set-resources:
   fit_learner:
     mem_mb: 4000
   motion_fit_learner:
-    mem_mb: 4000
-  scaling_costs_shard:
-    mem_mb: 3000
-    runtime: 30          # the test columns beyond the main library: ~6,250 pairs per shard
-  scaling_fit_learner:
     mem_mb: 6000         # local metrics at 200 primitives: 200 (100 x 100) matrices + gradients
     runtime: 20
-  motion_sweep_data:
-    cpus_per_task: 2
-    mem_mb: 3000
-    runtime: 30
   motion_online_run:
     runtime: 20          # PRM* fallbacks at 1 s each; the PRM* baseline ~100 s
 # The many small jobs (one per dataset and learner, tables, figures) run together in a few
@@ -52,6 +43,8 @@ groups:
   figure1: summaries
   figure2: summaries
   motion_baselines: summaries
+  motion_baselines_table: summaries
+  motion_settings_index: summaries
   motion_topk: summaries
   scaling_table: summaries
   scaling_report: summaries

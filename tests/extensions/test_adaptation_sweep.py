@@ -1,18 +1,13 @@
-"""Motion sweep cells: the swept setting lands where the study reads it."""
+"""Motion sweep cells: the swept setting lands where the study reads it, and the data of the
+first problems cut from costs computed for more problems equals the costs computed on them."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from primsel.extensions.adaptation_sweep import (
-    first_problems,
-    is_study_setting,
-    motion_cell_data,
-    motion_cell_setup,
-    study_cell_data,
-)
-from primsel.motion.costs import cost_pairs, cost_shard
+from primsel.extensions.adaptation_sweep import motion_cell_setup
+from primsel.motion.costs import assemble_first, cost_pairs, cost_shard, first_problems
 from primsel.motion.domain import as_domain
 from primsel.motion.problems import pack_paths, pack_problems
 from primsel.motion.study import pool_problems
@@ -58,14 +53,6 @@ def test_first_problems_cuts_every_pool_array():
         first_problems(arrays, 3, 6)
 
 
-def test_only_the_study_settings_count_as_the_study_cell():
-    assert is_study_setting("max_rounds", 25, ADAPT, 100, 20)
-    assert is_study_setting("max_rounds", 25.0, ADAPT, 100, 20)
-    assert not is_study_setting("max_rounds", 50, ADAPT, 100, 20)
-    assert is_study_setting("n_trials", 100, ADAPT, 100, 20)
-    assert not is_study_setting("edges_per_problem", 5, ADAPT, 100, 20)
-
-
 def _problem_arrays(problems, n_train):
     out = {"grid": np.zeros((4, 2))}
     for split, chunk in (("train", problems[:n_train]), ("test", problems[n_train:])):
@@ -75,8 +62,32 @@ def _problem_arrays(problems, n_train):
     return out
 
 
-def test_the_study_cell_assembled_from_its_shards_equals_the_cell_computed(tiny_library):
-    """The reuse is exact: computing the cell at the study's settings gives the same arrays."""
+def _shards(paths, arrays, counts, adapt, halves):
+    """Cost shards of the first ``counts[split]`` problems of each split (in two halves)."""
+    domain = as_domain(None)
+    shards = {}
+    for split, n in counts.items():
+        prob, prim = cost_pairs(split, 3, n, len(paths), 2)
+        cuts = (slice(0, prob.size // 2), slice(prob.size // 2, None)) if halves else (slice(None),)
+        shards[split] = [
+            cost_shard(
+                paths,
+                pool_problems(arrays, split)[:n],
+                prob[c],
+                prim[c],
+                split=split,
+                seed=3,
+                n_trials=6,
+                params=domain.adapt_params(adapt),
+            )[0]
+            for c in cuts
+        ]
+    return shards
+
+
+def test_the_first_problems_cut_from_more_problems_costs_equal_their_own_costs(tiny_library):
+    """The reuse is exact: a cell that keeps the first problems of the study's cost stage
+    has the arrays of costs computed on those problems alone."""
     paths, problems = tiny_library
     adapt = {**ADAPT, "max_rounds": 8}
     arrays = _problem_arrays(problems, 8)  # 8 training, 4 test problems
@@ -86,47 +97,17 @@ def test_the_study_cell_assembled_from_its_shards_equals_the_cell_computed(tiny_
         **{f"problem_{k}": v for k, v in pack_problems(problems[:4]).items()},
         **pack_paths(paths),
     }
-    domain = as_domain(None)
-    shards = {}
-    for split, n in (("train", 8), ("test", 4)):
-        prob, prim = cost_pairs(split, 3, n, len(paths), 2)
-        halves = (slice(0, prob.size // 2), slice(prob.size // 2, None))
-        shards[split] = [
-            cost_shard(
-                paths,
-                pool_problems(arrays, split),
-                prob[h],
-                prim[h],
-                split=split,
-                seed=3,
-                n_trials=6,
-                params=domain.adapt_params(adapt),
-            )
-            for h in halves
-        ]
-    reused, summary, timing = study_cell_data(
-        arrays,
-        library,
-        [a for a, _ in shards["train"]],
-        [a for a, _ in shards["test"]],
-        [t for _, t in shards["train"]],
-        [t for _, t in shards["test"]],
-        n_train=5,
-        n_test=3,
+    more = _shards(paths, arrays, {"train": 8, "test": 4}, adapt, halves=True)
+    own = _shards(paths, arrays, {"train": 5, "test": 3}, adapt, halves=False)
+    reused, summary = assemble_first(
+        arrays, library, more["train"], more["test"], n_train=5, n_test=3
     )
-    computed, summary2, _ = motion_cell_data(
-        arrays,
-        library,
-        adapt=adapt,
-        n_trials=6,
-        edges_per_problem=2,
-        n_train=5,
-        n_test=3,
-        seed=3,
+    computed, summary2 = assemble_first(
+        arrays, library, own["train"], own["test"], n_train=5, n_test=3
     )
     assert reused.keys() == computed.keys() and summary == summary2
     for key in computed:
         np.testing.assert_array_equal(reused[key], computed[key], err_msg=key)
-    assert reused["test_cost"].shape == (3, 4) and timing["from_study_shards"]
+    assert reused["test_cost"].shape == (3, 4) and reused["train_X"].shape[0] == 5
     # a graded comparison: some pairs collide and are neither always nor never adapted
     assert np.any((computed["test_cost"] > 0) & (computed["test_cost"] < 1))

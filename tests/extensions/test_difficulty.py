@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import copy
 import math
 from pathlib import Path
 
@@ -18,7 +17,6 @@ from primsel.extensions.difficulty import (
     planner_level_row,
     planner_rows,
     planner_summary,
-    plans_the_study_candidates,
     same_domain,
 )
 
@@ -75,25 +73,6 @@ def test_level_rows_keep_every_selector_and_the_level():
     assert row["checks_per_second"] == pytest.approx(5e7)
     assert row["adapt_attempt_s"] == pytest.approx(2e-3)
     assert math.isnan(planner_level_row("x", {}, {})["checks_per_second"])
-
-
-def _level(motion, n_links, **problems):
-    return level_motion(motion, {"n_links": n_links, **problems})
-
-
-def test_a_level_shares_the_studys_planning_only_on_the_same_arm_obstacles_and_candidates():
-    motion = copy.deepcopy(CONFIG["motion"])
-    n = motion["pools"]["library_candidates"]
-    paper = _level(motion, 4, clutter=0.0)  # the paper's arm by the n-link rule
-    assert plans_the_study_candidates(motion, paper, n, n)
-    assert not plans_the_study_candidates(motion, paper, n, n - 1)
-    assert not plans_the_study_candidates(motion, _level(motion, 5), n, n)
-    assert not plans_the_study_candidates(motion, _level(motion, 4, clutter=0.2), n, n)
-    assert not plans_the_study_candidates(motion, _level(motion, 4, max_obstacles=9), n, n)
-    # a study whose own arm is not the paper's: the 4-link level plans its own
-    moved = copy.deepcopy(motion)
-    moved["arm"]["start"] = [0.0, 0.0, 0.0, 0.0]
-    assert not plans_the_study_candidates(moved, paper, n, n)
 
 
 def test_a_level_is_the_study_with_its_arm_and_obstacles():

@@ -13,7 +13,15 @@ import pandas as pd
 import pytest
 import yaml
 
-from workflow.utils import REPO, planned_jobs, run_snakemake, small_config, write_config
+from workflow.utils import (
+    REPO,
+    motion_dir,
+    motion_settings,
+    planned_jobs,
+    run_snakemake,
+    small_config,
+    write_config,
+)
 
 # built once, on the small reference run (conftest.py): by the worker that builds that
 pytestmark = [pytest.mark.workflow, pytest.mark.xdist_group("small_build")]
@@ -79,46 +87,66 @@ def study(small_reference, tmp_path_factory):
 def test_the_default_target_builds_nothing_of_the_difficulty_study(study):
     _, _, default_jobs = study
     assert default_jobs and not [r for r, _ in default_jobs if r.startswith("difficulty")]
+    # nor a level's motion stages: the default builds the main study's and its sweeps' only
+    work, _, _ = study
+    levels = {n: s for n, s in motion_settings(work).items() if n.startswith("difficulty/")}
+    others = [s for n, s in motion_settings(work).items() if not n.startswith("difficulty/")]
+    own = {s["data"] for s in levels.values()} - {s["data"] for s in others}
+    assert own and not [w for _, w in default_jobs if any(k in w for k in own)]
 
 
 def test_the_four_link_level_draws_and_plans_the_main_studys_arrays(study):
     work, _, _ = study
-    res = work / "results"
-    main = load(res / "motion" / "seed0" / "problems.npz")
-    level = load(res / "difficulty" / "planned" / "seed0" / "problems.npz")
+    main = load(motion_dir(work, stage="problems") / "problems.npz")
+    level = load(motion_dir(work, "difficulty/planned", "problems") / "problems.npz")
     for split in ("library", "train", "test"):
         n = level[f"{split}_X"].shape[0]
         for key in ("X", "centres", "radii", "counts"):
             np.testing.assert_array_equal(level[f"{split}_{key}"], main[f"{split}_{key}"][:n])
-    main_lib = load(res / "motion" / "seed0" / "library.npz")
-    level_lib = load(res / "difficulty" / "planned" / "seed0" / "library.npz")
+    main_lib = load(motion_dir(work, stage="library") / "library.npz")
+    level_lib = load(motion_dir(work, "difficulty/planned", "library") / "library.npz")
     for key in ("candidate_ids", "X", "path_points", "path_offsets"):
         np.testing.assert_array_equal(level_lib[key], main_lib[key])
 
 
 def test_the_four_link_level_takes_the_main_studys_planning_shards(study):
-    work, _, _ = study
-    bench = work / "results" / "benchmarks"
-    assert not list((bench / "difficulty" / "planned" / "seed0").glob("plan_shard*.tsv"))
-    assert list((bench / "difficulty" / "links5" / "seed0").glob("plan_shard*.tsv"))
-    assert list((bench / "motion" / "seed0").glob("plan_shard*.tsv"))
+    work, cfg, _ = study
+    # planning ran twice, for the main study's arm and candidates and for links5, not for
+    # the planned level; the planned level's library read the main study's shards
+    planned = work / "results" / "benchmarks" / "motion" / "plan"
+    assert len([p for p in planned.iterdir() if list(p.glob("shard*.tsv"))]) == 2
+    main, level = motion_dir(work, stage="plan"), motion_dir(work, "difficulty/planned", "plan")
+    assert main == level and (planned / main.name).is_dir()
+    assert (planned / motion_dir(work, "difficulty/links5", "plan").name).is_dir()
+    n = cfg["motion"]["planning"]["shards"]
+    assert sorted(p.name for p in main.glob("shard*.npz")) == [f"shard{i}.npz" for i in range(n)]
 
 
 def test_the_main_study_level_is_the_main_studys_first_seed(study):
     work, cfg, _ = study
     res = work / "results"
-    # nothing of the motion study is rebuilt for it: only its online comparison
-    assert sorted(p.name for p in (res / "difficulty" / "paper" / "seed0").iterdir()) == [
-        "online.npz",
-        "online_methods.csv",
-        "online_roles.json",
-        "online_speedups.csv",
-        "planners.json",
-    ]
+    # nothing of the motion study is rebuilt for it: it reads the main study's stages
+    settings = motion_settings(work)
+    paper, main = settings["difficulty/paper"], settings["motion/seed0"]
+    assert {k: v for k, v in paper.items() if k != "group"} == {
+        k: v for k, v in main.items() if k != "group"
+    }
+    # every level's own folder holds only its online comparison
+    for name in cfg["difficulty"]["levels"]:
+        assert sorted(p.name for p in (res / "difficulty" / name / "seed0").iterdir()) == [
+            "online.npz",
+            "online_methods.csv",
+            "online_roles.json",
+            "online_speedups.csv",
+            "planners.json",
+        ]
+    # one data stage per distinct level: the main study's and the other two
+    data = res / "motion" / "data"
+    assert len([p for p in data.iterdir() if (p / "data.npz").exists()]) == 3
     losses = pd.read_csv(res / "difficulty" / "losses.csv")
     paper = losses[losses["level"] == "paper"].set_index("method")
     assert paper["main_study"].all() and not losses[losses["level"] != "paper"]["main_study"].any()
-    main = pd.read_csv(res / "tables" / "table3_baselines.csv").set_index("method")
+    main = pd.read_csv(motion_dir(work) / "table3_baselines.csv").set_index("method")
     np.testing.assert_array_equal(paper.loc[main.index, "test_loss"], main["test_loss"])
     roles = json.loads((res / "difficulty" / "paper" / "seed0" / "online_roles.json").read_text())
     learned = [m for m in cfg["learners"] if m not in ("random", "euclidean")]
@@ -129,10 +157,10 @@ def test_the_main_study_level_is_the_main_studys_first_seed(study):
 
 def test_the_longer_arm_has_its_own_dimension_and_clutter(study):
     work, cfg, _ = study
-    lib = load(work / "results" / "difficulty" / "links5" / "seed0" / "library.npz")
+    lib = load(motion_dir(work, "difficulty/links5", "library") / "library.npz")
     assert lib["path_points"].shape[1] == 5
     assert lib["X"].shape[0] == cfg["difficulty"]["pools"]["library"]
-    data = load(work / "results" / "difficulty" / "links5" / "seed0" / "data.npz")
+    data = load(motion_dir(work, "difficulty/links5") / "data.npz")
     assert data["test_cost"].shape == (6, cfg["difficulty"]["pools"]["library"])
     assert np.isfinite(data["test_cost"]).all()
     # rates in steps of 1 / n_trials

@@ -14,7 +14,7 @@ import pytest
 import yaml
 
 from primsel.config_checks import ConfigError, check_motion_sweeps
-from workflow.utils import REPO, make_workdir, run_snakemake, small_config
+from workflow.utils import REPO, make_workdir, motion_dir, run_snakemake, small_config
 
 # the study is built once, by the worker that runs all of its users
 pytestmark = [pytest.mark.workflow, pytest.mark.xdist_group("point_build")]
@@ -55,7 +55,7 @@ def point_study(tmp_path_factory):
 
 def test_library_paths_are_free_in_their_problems_by_fine_sampling(point_study):
     work, cfg, _ = point_study
-    lib = load(work / "results" / "motion" / "seed0" / "library.npz")
+    lib = load(motion_dir(work, stage="library") / "library.npz")
     offsets = lib["path_offsets"]
     assert lib["path_points"].shape[1] == 2 and offsets.shape == (5,)
     for j in range(4):
@@ -73,7 +73,7 @@ def test_library_paths_are_free_in_their_problems_by_fine_sampling(point_study):
 def test_costs_are_failure_rates_and_the_table_has_every_learner(point_study):
     work, cfg, _ = point_study
     n_trials = cfg["motion"]["adapt"]["n_trials"]
-    data = load(work / "results" / "motion" / "seed0" / "data.npz")
+    data = load(motion_dir(work) / "data.npz")
     test_cost, train_cost, colliding = data["test_cost"], data["train_cost"], data["test_colliding"]
     assert test_cost.shape == (6, 4) and not np.isnan(test_cost).any()
     known = train_cost[~np.isnan(train_cost)]
@@ -86,9 +86,7 @@ def test_costs_are_failure_rates_and_the_table_has_every_learner(point_study):
     table = pd.read_csv(work / "results" / "tables" / "table3_motion.csv")
     assert sorted(table["learner"]) == sorted([*cfg["learners"], *cfg["predictors"]])
     assert table["test_loss_mean"].between(0, 1).all()
-    summary = json.loads(
-        (work / "results" / "motion" / "seed0" / "problems_summary.json").read_text()
-    )
+    summary = json.loads((motion_dir(work, stage="problems") / "problems_summary.json").read_text())
     assert {pool: s["n_problems"] for pool, s in summary.items()} == {
         "library": 10,  # motion.pools.library_candidates
         "train": 6,
@@ -122,7 +120,7 @@ def test_the_arm_only_parts_are_left_out_and_the_run_says_so(point_study):
 
 def test_the_online_runs_adapt_or_fall_back_on_every_problem(point_study):
     work, cfg, _ = point_study
-    data = load(work / "results" / "motion" / "seed0" / "data.npz")
+    data = load(motion_dir(work) / "data.npz")
     for name in [*cfg["learners"], *cfg["predictors"]]:
         run = load(work / "results" / "motion" / "online" / f"{name}_online.npz")
         np.testing.assert_array_equal(run["problem_id"], np.arange(4))
@@ -138,8 +136,8 @@ def test_the_adaptation_sweep_at_the_study_value_reproduces_the_study_costs(poin
     sweep = cfg["motion_sweeps"]["adapt_budget"]
     study = cfg["motion"]["adapt"]["max_rounds"]
     assert sweep["param"] == "max_rounds" and study in sweep["values"]
-    cell = load(work / "results" / "sweeps" / "adapt_budget" / f"max_rounds~{study}" / "data.npz")
-    data = load(work / "results" / "motion" / "seed0" / "data.npz")
+    cell = load(motion_dir(work, f"sweeps/adapt_budget/max_rounds~{study}") / "data.npz")
+    data = load(motion_dir(work) / "data.npz")
     n = sweep["n_test"]
     np.testing.assert_array_equal(cell["test_cost"], data["test_cost"][:n])
     table = pd.read_csv(work / "results" / "sweeps" / "adapt_budget" / "table.csv")

@@ -32,7 +32,7 @@ pytestmark = [pytest.mark.workflow, pytest.mark.xdist_group("small_build")]
 
 TINY = yaml.safe_load((REPO / "tests" / "data" / "tiny_config.yaml").read_text())
 # Outputs of the heavy motion jobs (PRM* planning and adaptation-cost shards).
-HEAVY = ("results/motion/seed0/plan/", "results/motion/seed0/costs/")
+HEAVY = ("results/motion/plan/", "results/motion/costs/")
 START_TIMEOUT = 300  # s until a heavy job runs; the whole tiny study takes about a minute
 
 

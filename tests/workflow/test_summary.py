@@ -10,7 +10,7 @@ import yaml
 from scipy import stats
 
 from primsel.selection.registry import LABELS, SELECTORS
-from workflow.utils import REPO
+from workflow.utils import REPO, motion_dir
 
 # The tiny build is shared with test_workflow.py on one xdist worker.
 pytestmark = [pytest.mark.workflow, pytest.mark.xdist_group("tiny_build")]
@@ -110,7 +110,7 @@ def test_table3_losses_are_the_learners_evaluations(built, summary):
     ]
     for learner in FITTED:
         evals = [
-            read_eval(built / "results" / "motion" / f"seed{s}" / learner / "eval.json")
+            read_eval(motion_dir(built, f"motion/seed{s}") / learner / "eval.json")
             for s in TINY["motion"]["seeds"]
         ]
         train, test, interval, _, _, paper_train, paper_test = rows[row_label(learner)]
@@ -127,12 +127,12 @@ def test_table3_losses_are_the_learners_evaluations(built, summary):
 def test_top1_failure_rate_is_the_cost_of_the_selected_primitive(built, summary):
     rows = first_table(summary, "### Top-k")
     for learner in FITTED:
-        ev = read_eval(built / "results" / "motion" / "seed0" / learner / "eval.json")
+        ev = read_eval(motion_dir(built) / learner / "eval.json")
         assert rows[row_label(learner)][0].startswith(f"{ev['test_selected_cost']:.3f} ("), learner
 
 
 def test_library_statement_counts_the_primitives_of_the_data(built, summary):
-    with np.load(built / "results" / "motion" / "seed0" / "data.npz") as z:
+    with np.load(motion_dir(built) / "data.npz") as z:
         k = z["primitives"].shape[0]
         n_test = z["test_X"].shape[0]
     assert f"Seed 0: a library of {k} primitives" in summary
@@ -145,15 +145,8 @@ def test_library_size_losses_are_the_evaluations_of_each_size(built, summary):
     assert rows["Method"] == [str(s) for s in sizes]
     for learner in FITTED:
         for col, size in enumerate(sizes):
-            ev = read_eval(
-                built
-                / "results"
-                / "sweeps"
-                / "library_size"
-                / f"size~{size}"
-                / learner
-                / "eval.json"
-            )
+            cell = motion_dir(built, f"sweeps/library_size/size~{size}")
+            ev = read_eval(cell / learner / "eval.json")
             assert rows[row_label(learner)][col] == f"{ev['test_loss']:.3f}"
 
 

@@ -10,10 +10,13 @@ import pandas as pd
 import pytest
 import yaml
 
+from primsel.study_settings import resolve
 from workflow.utils import (
     REPO,
     compare_outputs,
     make_workdir,
+    motion_dir,
+    motion_settings,
     planned_jobs,
     run_snakemake,
     write_config,
@@ -127,7 +130,17 @@ def test_changing_one_learner_parameter_reruns_only_its_jobs(built):
         "dataset=edges20, learner=kissme_local",
         "dataset=noisy, learner=kissme_local",
     ]
-    assert [w for r, w in jobs if r == "motion_fit_learner"] == ["learner=kissme_local"]
+    # one fit per motion data stage: the main study's (the main library size's too) and
+    # the other library size's
+    settings = motion_settings(built)
+    data = {
+        settings[f"sweeps/library_size/size~{s}"]["data"]
+        for s in TINY["motion"]["scaling"]["sizes"]
+    }
+    assert settings["motion/seed0"]["data"] in data and len(data) == 2
+    assert sorted(w for r, w in jobs if r == "motion_fit_learner") == sorted(
+        f"key={key}, learner=kissme_local" for key in data
+    )
     assert {r for r, _ in jobs} == {
         "fit_learner",
         "motion_fit_learner",
@@ -138,8 +151,8 @@ def test_changing_one_learner_parameter_reruns_only_its_jobs(built):
         "sweep_cell",  # the tiny eps and budget sweeps evaluate kissme_local too
         "sweep_table",
         "motion_baselines",  # measures every learner's selection time
+        "motion_baselines_table",
         "motion_topk",
-        "scaling_fit_learner",
         "scaling_table",
         "motion_online_run",
         "motion_online_table",
@@ -152,10 +165,6 @@ def test_changing_one_learner_parameter_reruns_only_its_jobs(built):
         "summary",
         "all",
     }
-    sizes = TINY["motion"]["scaling"]["sizes"]
-    assert sorted(w for r, w in jobs if r == "scaling_fit_learner") == sorted(
-        f"size={s}, learner=kissme_local" for s in sizes
-    )
     assert [w for r, w in jobs if r == "motion_online_run"] == ["method=kissme_local"]
 
 
@@ -173,9 +182,9 @@ def test_changing_eps_reruns_the_split_and_what_depends_on_it(built):
     assert not rules & {
         "motion_problems",
         "motion_plan_shard",
+        "motion_library",
         "motion_costs_shard",
-        "scaling_costs_shard",
-        "motion_sweep_data",
+        "motion_data",
     }
     # the budget sweep refits on its unchanged costs
     assert ("sweep_cell", "sweep=adapt_budget, cell=max_rounds~5") in jobs
@@ -229,7 +238,7 @@ def test_motion_outputs_have_the_documented_layout(built):
     ):
         assert (res / path).stat().st_size > 0, path
     k, n_train, n_test = m["pools"]["library"], m["pools"]["train"], m["pools"]["test"]
-    with np.load(res / "motion" / "seed0" / "data.npz") as z:
+    with np.load(motion_dir(built) / "data.npz") as z:
         assert z["primitives"].shape == (k, 100)
         assert z["train_X"].shape == (n_train, 100) and z["test_X"].shape == (n_test, 100)
         assert z["test_cost"].shape == (n_test, k) and not np.isnan(z["test_cost"]).any()
@@ -246,7 +255,7 @@ def test_motion_outputs_have_the_documented_layout(built):
     table = pd.read_csv(res / "tables" / "table3_motion.csv")
     assert set(table["learner"]) == set(FITTED)
     for row in table.itertuples():
-        ev = json.loads((res / "motion" / "seed0" / row.learner / "eval.json").read_text())
+        ev = json.loads((motion_dir(built) / row.learner / "eval.json").read_text())
         assert row.test_loss_mean == pytest.approx(ev["test_loss"], rel=1e-5, abs=1e-9)
 
 
@@ -257,7 +266,7 @@ def test_motion_library_paths_are_collision_free_in_their_problems(built):
     from primsel.motion.problems import unpack_paths
     from primsel.motion.study import library_problems
 
-    with np.load(built / "results" / "motion" / "seed0" / "library.npz") as z:
+    with np.load(motion_dir(built, stage="library") / "library.npz") as z:
         lib = {k: z[k] for k in z.files}
     arm = make_arm(TINY["motion"]["arm"])
     paths = unpack_paths(lib["path_points"], lib["path_offsets"])
@@ -276,21 +285,21 @@ def test_motion_library_paths_are_collision_free_in_their_problems(built):
 def test_motion_shard_count_does_not_change_the_costs(built, tmp_path):
     """Rerun the cost matrices with other shard counts: identical numbers."""
     work = make_workdir(tmp_path, copy.deepcopy(TINY))
-    src = built / "results" / "motion" / "seed0"
-    dst = work / "results" / "motion" / "seed0"
-    dst.mkdir(parents=True)
-    for name in ("problems.npz", "problems_summary.json", "library.npz", "planning_summary.json"):
-        shutil.copy(src / name, dst / name)
+    for stage in ("problems", "library"):
+        shutil.copytree(motion_dir(built, stage=stage), motion_dir(work, stage=stage))
     cfg = copy.deepcopy(TINY)
     cfg["motion"]["adapt"]["shards"] = 3
     write_config(work, cfg)
+    src, dst = motion_dir(built), motion_dir(work)
+    assert src.name == dst.name  # the shard count is not part of the data's key
     run_snakemake(
         work,
-        "results/motion/seed0/data.npz",
+        str((dst / "data.npz").relative_to(work)),
         "--allowed-rules",
         "motion_costs_shard",
         "motion_data",
     )
+    assert len(list((work / "results" / "motion" / "costs").glob("*/shard2.npz"))) == 2
     with np.load(src / "data.npz") as a, np.load(dst / "data.npz") as b:
         for key in ("train_cost", "test_cost", "train_mean_checks", "test_mean_checks"):
             np.testing.assert_array_equal(a[key], b[key])
@@ -307,11 +316,12 @@ def test_editing_a_learner_module_reruns_exactly_its_jobs(built):
     finally:
         path.write_text(original)
     fits = {w for r, w in jobs if r in ("fit_learner", "motion_fit_learner")}
+    data = {s["data"] for n, s in motion_settings(built).items() if "adapt_budget" not in n}
     assert fits == {
         f"dataset={d}, learner={lr}"
         for d in ("basic", "noisy", "edges20")
         for lr in ("lmnn_global", "lmnn_local")
-    } | {"learner=lmnn_global", "learner=lmnn_local"}
+    } | {f"key={key}, learner={lr}" for key in data for lr in ("lmnn_global", "lmnn_local")}
     rules = {r for r, _ in jobs}
     assert not rules & {
         "synthetic_dataset",
@@ -335,7 +345,11 @@ def test_two_clean_runs_give_identical_outputs(built, tmp_path):
     work = make_workdir(tmp_path, copy.deepcopy(TINY))
     run_snakemake(work, "--cores", "1")
     assert compare_outputs(built, work) > 100
-    motion = [f"results/motion/seed0/{n}" for n in ("plan/shard0.npz", "pool.npz", "library.npz")]
+    motion = [
+        motion_dir(built, stage="plan") / "shard0.npz",
+        *(motion_dir(built, stage="library") / n for n in ("pool.npz", "library.npz")),
+    ]
+    motion = [p.relative_to(built) for p in motion]
     assert compare_outputs(built, work, only=motion) == 3  # none counts as a measurement
 
 
@@ -349,7 +363,7 @@ def test_baseline_rows_recomputed_from_saved_arrays(built):
     table = pd.read_csv(built / "results" / "tables" / "table3_baselines.csv").set_index("method")
     assert {"nca_global", "lightning", "fullscan", *FITTED} <= set(table.index)
     assert not table.loc["fullscan", "from_paper"] and table.loc["euclidean", "from_paper"]
-    with np.load(built / "results" / "motion" / "seed0" / "data.npz") as z:
+    with np.load(motion_dir(built) / "data.npz") as z:
         d = {k: z[k] for k in z.files}
     paths = unpack_paths(d["primitive_path_points"], d["primitive_path_offsets"])
     problems = unpack_problems(d["test_centres"], d["test_radii"], d["test_counts"])
@@ -371,7 +385,7 @@ def test_topk_failure_falls_with_k_and_matches_the_costs(built):
     topk = pd.read_csv(built / "results" / "tables" / "topk.csv")
     for _, g in topk.groupby("learner"):
         assert np.all(np.diff(g.sort_values("k")["failure_rate"].to_numpy()) <= 1e-12)
-    d = built / "results" / "motion" / "seed0"
+    d = motion_dir(built)
     with np.load(d / "data.npz") as z:
         cost, X = z["test_cost"], z["test_X"]
     ranking = load_learner(d / "euclidean" / "model.npz").select_topk(X, 2)
@@ -385,17 +399,18 @@ def test_topk_failure_falls_with_k_and_matches_the_costs(built):
 
 
 def test_library_sizes_are_prefixes_of_one_pool_with_their_own_edges(built):
-    res = built / "results"
     sizes = TINY["motion"]["scaling"]["sizes"]
     main_size = TINY["motion"]["pools"]["library"]
     edges = TINY["motion"]["edges_per_problem"]
-    with np.load(res / "motion" / "seed0" / "data.npz") as z:
+    with np.load(motion_dir(built) / "data.npz") as z:
         main = dict(z)
-    with np.load(res / "motion" / "seed0" / "pool.npz") as z:
+    with np.load(motion_dir(built, stage="library") / "pool.npz") as z:
         pool_X = z["X"]
     assert pool_X.shape[0] == max(sizes)
     for size in sizes:
-        with np.load(res / "sweeps" / "library_size" / f"size~{size}" / "data.npz") as z:
+        cell_dir = motion_dir(built, f"sweeps/library_size/size~{size}")
+        assert (cell_dir == motion_dir(built)) == (size == main_size)  # main size: main study
+        with np.load(cell_dir / "data.npz") as z:
             cell = dict(z)
         np.testing.assert_array_equal(cell["primitives"], pool_X[:size])
         assert cell["test_cost"].shape == (main["test_cost"].shape[0], size)
@@ -426,10 +441,11 @@ def test_scaling_table_recomputed_from_the_saved_arrays(built):
     times = pd.read_csv(d / "selection_time.csv")
     assert len(times) == len(table) and (times["single_median_s"] > 0).all()
     for size in sizes:
-        with np.load(d / f"size~{size}" / "data.npz") as z:
+        cell = motion_dir(built, f"sweeps/library_size/size~{size}")
+        with np.load(cell / "data.npz") as z:
             X, cost = z["test_X"], z["test_cost"]
         for learner in ("euclidean", "lmnn_local"):
-            sel = load_learner(d / f"size~{size}" / learner / "model.npz").select(X)
+            sel = load_learner(cell / learner / "model.npz").select(X)
             row = table[(table["size"] == size) & (table["method"] == learner)].iloc[0]
             assert row["test_loss"] == pytest.approx(adaptation_loss(cost, sel)["loss"])
             assert row["best_cost"] == pytest.approx(cost.min(axis=1).mean())
@@ -439,13 +455,22 @@ def test_adding_a_library_size_runs_only_its_jobs(built):
     def change(cfg):
         cfg["motion"]["scaling"]["sizes"].append(4)  # below the largest: no new test columns
 
+    cfg = copy.deepcopy(TINY)
+    change(cfg)
+    new = resolve(cfg)["settings"]["sweeps/library_size/size~4"]
+    old = motion_settings(built)
+    # its own training edges and data; the main study's test columns
+    assert new["test"] == old["motion/seed0"]["test"]
+    assert new["train"] not in {s["train"] for s in old.values()}
     jobs = jobs_after(built, change)
     shards = TINY["motion"]["adapt"]["shards"]
+    data = f"key={new['data']}"
     expected = [
-        *[("scaling_costs_shard", f"split=train, size=4, shard={s}") for s in range(shards)],
-        ("scaling_data", "size=4"),
-        ("scaling_near_far_split", "size=4"),
-        *[("scaling_fit_learner", f"size=4, learner={name}") for name in FITTED],
+        *[("motion_costs_shard", f"key={new['train']}, shard={s}") for s in range(shards)],
+        ("motion_data", data),
+        ("motion_near_far_split", data),
+        *[("motion_fit_learner", f"{data}, learner={name}") for name in FITTED],
+        ("motion_settings_index", ""),
         ("scaling_table", ""),
         ("scaling_report", ""),
         ("summary", ""),
@@ -461,12 +486,14 @@ def test_motion_sweep_at_the_study_budget_reproduces_its_costs(built):
     res = built / "results"
     sweep = TINY["motion_sweeps"]["adapt_budget"]
     n_train, n_test = sweep["n_train"], sweep["n_test"]
-    with np.load(res / "motion" / "seed0" / "data.npz") as z:
+    with np.load(motion_dir(built) / "data.npz") as z:
         main = dict(z)
     study_budget = TINY["motion"]["adapt"]["max_rounds"]
     assert study_budget in sweep["values"]
     for value in sweep["values"]:
-        with np.load(res / "sweeps" / "adapt_budget" / f"max_rounds~{value}" / "data.npz") as z:
+        with np.load(
+            motion_dir(built, f"sweeps/adapt_budget/max_rounds~{value}") / "data.npz"
+        ) as z:
             cell = dict(z)
         assert cell["test_cost"].shape == (n_test, main["test_cost"].shape[1])
         np.testing.assert_array_equal(cell["primitives"], main["primitives"])
@@ -483,9 +510,20 @@ def test_adding_a_motion_sweep_value_runs_only_its_cell(built):
         cfg["motion_sweeps"]["adapt_budget"]["values"].append(20)
 
     jobs = jobs_after(built, change)
+    cfg = copy.deepcopy(TINY)
+    change(cfg)
+    cell = resolve(cfg)["settings"]["sweeps/adapt_budget/max_rounds~20"]
+    shards = TINY["motion"]["adapt"]["shards"]
+    # its own costs (both splits) and data on the study's problems and library
+    assert all(
+        cell[s] == motion_settings(built)["motion/seed0"][s] for s in ("problems", "library")
+    )
+    costs = [cell["train"], *cell["test"]]
     assert jobs == sorted(
         [
-            ("motion_sweep_data", "sweep=adapt_budget, cell=max_rounds~20"),
+            *[("motion_costs_shard", f"key={k}, shard={s}") for k in costs for s in range(shards)],
+            ("motion_data", f"key={cell['data']}"),
+            ("motion_settings_index", ""),
             ("sweep_cell", "sweep=adapt_budget, cell=max_rounds~20"),
             ("sweep_table", "sweep=adapt_budget"),
             ("summary", ""),
@@ -513,7 +551,7 @@ def test_online_pipeline_runs_with_its_fallback_and_the_summary_matches_the_runs
     assert sel["fallback_ran"].sum() > 0, "the tiny study must exercise the PRM* fallback"
     assert (sel["success"] == (sel["adapt_success"] | sel["fallback_success"])).all()
     # a selected path that is collision-free in the problem needs no adaptation: it succeeds
-    with np.load(res / "motion" / "seed0" / "data.npz") as z:
+    with np.load(motion_dir(built) / "data.npz") as z:
         colliding = z["test_colliding"]
     hit = colliding[sel["problem_id"].to_numpy(int), sel["selected"].to_numpy(int)]
     assert sel["adapt_success"].to_numpy()[~hit].all()
@@ -549,9 +587,10 @@ def test_table3_interval_columns_recomputed_from_the_saved_arrays(built):
     for name in FITTED:
         per_seed = []
         for seed in TINY["motion"]["seeds"]:
-            with np.load(res / "motion" / f"seed{seed}" / "data.npz") as z:
+            d = motion_dir(built, f"motion/seed{seed}")
+            with np.load(d / "data.npz") as z:
                 X, cost = z["test_X"], z["test_cost"]
-            sel = load_learner(res / "motion" / f"seed{seed}" / name / "model.npz").select(X)
+            sel = load_learner(d / name / "model.npz").select(X)
             per_seed.append(cost[np.arange(len(sel)), sel] - cost.min(axis=1))
         regrets[name] = np.concatenate(per_seed)
     predictors = [n for n in TINY["predictors"] if n != "constant"]

@@ -20,6 +20,18 @@ SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
 RUN_TIMEOUT_S = 2 * 3600
 
 
+def motion_settings(work: Path) -> dict:
+    """The motion settings of a work folder's config (``primsel.study_settings.resolve``)."""
+    from primsel.study_settings import resolve
+
+    return resolve(yaml.safe_load((work / "config.yaml").read_text()))["settings"]
+
+
+def motion_dir(work: Path, setting: str = "motion/seed0", stage: str = "data") -> Path:
+    """The folder of a motion setting's stage (problems, plan, library, data) in ``work``."""
+    return work / "results" / "motion" / stage / motion_settings(work)[setting][stage]
+
+
 def make_workdir(tmp: Path, config: dict | Path) -> Path:
     """Copy the workflow (not its results) into ``tmp`` and write ``config.yaml`` there."""
     for name in ("Snakefile", "environment.yml"):

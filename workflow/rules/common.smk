@@ -3,22 +3,32 @@
 import sys
 from functools import cache
 from pathlib import Path
+from types import SimpleNamespace
 
+import pandas as pd
 import yaml
 from snakemake.exceptions import WorkflowError
-from snakemake.utils import min_version, validate
+from snakemake.utils import Paramspace, min_version, validate
 
 min_version("9.0")
 
 sys.path.insert(0, str(Path(workflow.basedir) / "src"))
 
+from primsel.codebase import write_code_stamp  # noqa: E402
 from primsel.config_checks import (  # noqa: E402
     ConfigError,
     check_config,
     check_unknown_keys,
     describe_schema_errors,
 )
+from primsel.motion.domain import (  # noqa: E402
+    ARM_DOMAINS,
+    DEFAULT_DOMAIN,
+    domain_config,
+)
 from primsel.report.tables import table_title  # noqa: E402
+from primsel.selection.registry import entry as selector_entry  # noqa: E402
+from primsel.study_settings import resolve  # noqa: E402
 
 SCHEMA = Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"
 SCHEMA_SPEC = yaml.safe_load(SCHEMA.read_text())
@@ -47,8 +57,6 @@ ENV_FILE = "../../environment.yml"
 # source by primsel.codebase): a file per distinct module set with the hash of each module,
 # rewritten at parse time only when one changes, so editing a learner reruns exactly that
 # learner's jobs, and the scheduler sizes one file per job instead of every module.
-from primsel.codebase import write_code_stamp  # noqa: E402
-from primsel.selection.registry import entry as selector_entry  # noqa: E402
 
 CODE_STAMPS = "results/code"
 
@@ -79,14 +87,9 @@ INTERVALS = dict(config["intervals"])
 SYN = config["synthetic"]
 SYN_SEEDS = list(SYN["seeds"])
 SYN_TABLES = SYN["tables"]
+SYN_DATASETS = list(dict.fromkeys(d for names in SYN_TABLES.values() for d in names))
 MOTION = config["motion"]
 MOTION_SEEDS = list(MOTION["seeds"])
-MOTION_DIR = "results/motion/seed{seed}"
-# The planned pool: the main library is its first pools.library primitives, the
-# library-size scaling takes other prefixes of it (no problem is planned twice).
-SCALING_SIZES = list(MOTION["scaling"]["sizes"])
-MOTION_POOL_SIZE = max([MOTION["pools"]["library"], *SCALING_SIZES])
-SYN_DATASETS = list(dict.fromkeys(d for names in SYN_TABLES.values() for d in names))
 
 
 wildcard_constraints:
@@ -94,6 +97,8 @@ wildcard_constraints:
     learner="|".join(FITTED),
     seed=r"\d+",
     group=r"synthetic/[a-z][a-z0-9_]*",
+    # a motion stage's key (primsel.study_settings.stage_key)
+    key="[0-9a-f]{12}",
     # sweeps by name (results/sweeps/library_size/ is the motion library-size scaling)
     sweep="|".join(
         [*(config.get("sweeps") or {}), *(config.get("motion_sweeps") or {})]
@@ -121,60 +126,9 @@ def synthetic_targets():
     return tables + figures
 
 
-# The arm-only parts need motion.domain planar_arm (primsel.motion.planar_arm.arm_of): the
-# adaptation report (the arm kernel's diagnostics) and the collision-count selectors
-# Lightning and the full scan, which the baselines table, the library-size scaling and
-# the online pipeline then leave out. Everything else runs on every domain.
-from primsel.motion.domain import ARM_DOMAINS, DEFAULT_DOMAIN  # noqa: E402
-
-COLLISION_COUNT = ("lightning", "fullscan")
-MOTION_HAS_ARM = MOTION.get("domain", DEFAULT_DOMAIN) in ARM_DOMAINS
-if not MOTION_HAS_ARM:
-    print(
-        f"motion.domain {MOTION['domain']}: the parts that need motion.domain planar_arm "
-        "are left out: the adaptation report (results/motion/adaptation_report.md) and "
-        "the collision-count selectors lightning and fullscan in the baselines table, "
-        "the library-size scaling and the online pipeline",
-        file=sys.stderr,
-    )
-
-
-def motion_targets():
-    arm_only = [
-        "results/motion/adaptation_report.md",
-        "results/figures/adaptation_histogram.png",
-    ]
-    return [
-        "results/tables/table3_motion.csv",
-        "results/tables/table3_motion.md",
-        "results/tables/table3_motion_vs_paper.md",
-        "results/tables/speedup.csv",
-        "results/tables/table3_baselines.md",
-        "results/tables/topk.md",
-        "results/tables/speedup.md",
-        "results/figures/speedup.png",
-        "results/figures/figure2.png",
-        "results/figures/figure2.pdf",
-    ] + (arm_only if MOTION_HAS_ARM else [])
-
-
-def motion_cost_files(split, kind):
-    suffix = ".npz" if kind == "costs" else "_timing.json"
-    return expand(
-        f"{MOTION_DIR}/costs/{split}_shard{{shard}}{suffix}",
-        shard=range(MOTION["adapt"]["shards"]),
-        allow_missing=True,
-    )
-
-
 # Sweeps of either study, by name: one Paramspace per sweep; a cell is one value
 # ("param~value") in results/sweeps/{sweep}/{cell}/. Names are unique across both
 # (checked with the config).
-import pandas as pd  # noqa: E402
-from snakemake.utils import Paramspace  # noqa: E402
-
-from primsel.extensions.adaptation_sweep import is_study_setting  # noqa: E402
-
 SWEEPS = {
     **{n: {**s, "study": "synthetic"} for n, s in (config.get("sweeps") or {}).items()},
     **{
@@ -191,12 +145,118 @@ SWEEP_CELLS = {
     )
     for name, s in SWEEPS.items()
 }
+SCALING_SIZES = list(MOTION["scaling"]["sizes"])
+
+# Every motion setting (the main study's seeds, the motion sweeps' cells, the library
+# sizes, the difficulty levels), resolved into stages named by content keys
+# (primsel.study_settings): a stage's files are results/motion/{stage}/{key}/, so
+# settings that resolve to the same stage share its files and jobs.
+MOTION_RESOLVED = resolve(
+    config, {n: SWEEP_CELLS[n] for n, s in SWEEPS.items() if s["study"] == "motion"}
+)
+SETTINGS = MOTION_RESOLVED["settings"]
+STAGE = MOTION_RESOLVED["stages"]
+MAIN_SETTINGS = [f"motion/seed{s}" for s in MOTION_SEEDS]
+FIRST = MAIN_SETTINGS[0]  # the main study's first seed, which the single-seed parts use
+
+
+def stage_dir(stage, key):
+    return f"results/motion/{stage}/{key}"
+
+
+def setting_file(setting, stage, name):
+    """File ``name`` of a setting's stage (``stage``: problems, plan, library, data)."""
+    return f"{stage_dir(stage, SETTINGS[setting][stage])}/{name}"
+
+
+def main_files(stage, name):
+    """File ``name`` of the stage of every main-study seed, in seed order."""
+    return [setting_file(s, stage, name) for s in MAIN_SETTINGS]
+
+
+def data_file(name):
+    """A setting's data-stage file ``name``, as an input function of a data rule."""
+    return lambda wc: f"{stage_dir('data', wc.key)}/{name}"
+
+
+def fitted_files(name):
+    """Every fitted selector's file ``name`` of a data stage, as an input function."""
+    return lambda wc: [f"{stage_dir('data', wc.key)}/{m}/{name}" for m in FITTED]
+
+
+def stage_param(stage, name):
+    """Parameter ``name`` of a stage's resolved setting, as a param function."""
+    return lambda wc: STAGE[stage][wc.key][name]
+
+
+def upstream_file(stage, upstream, name):
+    """File ``name`` of the ``upstream`` stage a stage reads, as an input function."""
+    return lambda wc: f"{stage_dir(upstream, STAGE[stage][wc.key][upstream])}/{name}"
+
+
+def shard_files(stage, key, suffix):
+    """The shard files of a plan or cost stage."""
+    n = STAGE[stage][key]["n_shards"]
+    return [f"{stage_dir(stage, key)}/shard{i}{suffix}" for i in range(n)]
+
+
+def data_cost_files(split, suffix):
+    """The cost shards of a data stage's split (test: every column block)."""
+
+    def files(wildcards):
+        spec = STAGE["data"][wildcards.key]
+        keys = [spec["train"]] if split == "train" else spec["test"]
+        return [f for key in keys for f in shard_files("costs", key, suffix)]
+
+    return files
+
+
+# The arm-only parts need motion.domain planar_arm (primsel.motion.planar_arm.arm_of): the
+# adaptation report (the arm kernel's diagnostics) and the collision-count selectors
+# Lightning and the full scan, which the baselines table, the library-size scaling and
+# the online pipeline then leave out. Everything else runs on every domain.
+COLLISION_COUNT = ("lightning", "fullscan")
+MOTION_HAS_ARM = MOTION.get("domain", DEFAULT_DOMAIN) in ARM_DOMAINS
+if not MOTION_HAS_ARM:
+    print(
+        f"motion.domain {MOTION['domain']}: the parts that need motion.domain planar_arm "
+        "are left out: the adaptation report (results/motion/adaptation_report.md) and "
+        "the collision-count selectors lightning and fullscan in the baselines table, "
+        "the library-size scaling and the online pipeline",
+        file=sys.stderr,
+    )
+# The robot of the single-seed parts (motion.domain, primsel.motion.domain), without and
+# with the problem settings.
+MOTION_ROBOT = domain_config(MOTION, problems=False)
+MOTION_DOMAIN = domain_config(MOTION)
+
+
+def motion_targets():
+    arm_only = [
+        "results/motion/adaptation_report.md",
+        "results/figures/adaptation_histogram.png",
+    ]
+    return [
+        "results/motion/settings.md",
+        "results/tables/table3_motion.csv",
+        "results/tables/table3_motion.md",
+        "results/tables/table3_motion_vs_paper.md",
+        "results/tables/speedup.csv",
+        "results/tables/table3_baselines.md",
+        "results/tables/topk.md",
+        "results/tables/speedup.md",
+        "results/figures/speedup.png",
+        "results/figures/figure2.png",
+        "results/figures/figure2.pdf",
+    ] + (arm_only if MOTION_HAS_ARM else [])
+
+
 MOTION_SWEEPS = [name for name, s in SWEEPS.items() if s["study"] == "motion"]
 
 
 def sweep_cell_setup(wildcards):
     """Everything one sweep cell's evaluation computes from: a changed value, eps or
-    learner parameter reruns that cell only (a motion cell's costs are its data job's).
+    learner parameter reruns that cell only (a motion cell's costs are its data stage's).
     """
     sweep = SWEEPS[wildcards.sweep]
     setup = {
@@ -219,9 +279,10 @@ def sweep_cell_setup(wildcards):
 
 
 def sweep_cell_data(wildcards):
-    """A motion cell's data.npz (computed by its own job); a synthetic cell draws its own."""
+    """A motion cell's data.npz (its data stage); a synthetic cell draws its own."""
     if SWEEPS[wildcards.sweep]["study"] == "motion":
-        return [f"results/sweeps/{wildcards.sweep}/{wildcards.cell}/data.npz"]
+        cell = f"sweeps/{wildcards.sweep}/{wildcards.cell}"
+        return [setting_file(cell, "data", "data.npz")]
     return []
 
 
@@ -241,51 +302,6 @@ def sweep_subject(wildcards):
     return f"the motion study (first {sweep['n_test']} test problems)"
 
 
-def motion_sweep_data_setup(wildcards):
-    """What a motion sweep cell's costs depend on (not eps or the learners: a changed
-    learner parameter refits the cell without recomputing its costs)."""
-    sweep = SWEEPS[wildcards.sweep]
-    return {
-        "param": sweep["param"],
-        "value": SWEEP_CELLS[wildcards.sweep][wildcards.cell],
-        "n_train": sweep["n_train"],
-        "n_test": sweep["n_test"],
-        "seed": MOTION_SEEDS[0],
-        "domain": MOTION_ROBOT,
-        "adapt": {
-            k: v for k, v in MOTION["adapt"].items() if k not in ("shards", "n_trials")
-        },
-        "n_trials": MOTION["adapt"]["n_trials"],
-        "edges_per_problem": MOTION["edges_per_problem"],
-    }
-
-
-def sweep_cell_is_study(wildcards):
-    """Whether a motion sweep cell's settings are the study's own (its costs are then
-    assembled from the study's cost shards instead of computed again)."""
-    s = motion_sweep_data_setup(wildcards)
-    return is_study_setting(
-        s["param"], s["value"], s["adapt"], s["n_trials"], s["edges_per_problem"]
-    )
-
-
-def motion_sweep_data_input(wildcards):
-    """Inputs of a motion sweep cell's costs: the study's pools and library, and for the
-    cell at the study's own settings its cost shards too."""
-    src = f"results/motion/seed{MOTION_SEEDS[0]}"
-    files = {
-        "problems": f"{src}/problems.npz",
-        "library": f"{src}/library.npz",
-        "code": pkg("extensions.adaptation_sweep", *MOTION_CODE),
-    }
-    if sweep_cell_is_study(wildcards):
-        seed = {"seed": MOTION_SEEDS[0]}
-        for split in ("train", "test"):
-            for kind, key in (("costs", split), ("timing", f"{split}_timing")):
-                files[key] = [f.format(**seed) for f in motion_cost_files(split, kind)]
-    return files
-
-
 def sweep_targets():
     return [
         f"results/sweeps/{name}/{kind}"
@@ -294,36 +310,9 @@ def sweep_targets():
     ]
 
 
-# Library-size scaling (scaling.smk): the first motion seed, one folder per size.
-SCALE_SEED = MOTION_SEEDS[0]
-SCALE_SRC = f"results/motion/seed{SCALE_SEED}"
+# Library-size scaling (scaling.smk): the first motion seed, one setting per size.
 SCALE_DIR = "results/sweeps/library_size"
-SCALE_CELLS = list(Paramspace(pd.DataFrame({"size": SCALING_SIZES})).instance_patterns)
-SCALE_CELL = f"{SCALE_DIR}/size~{{size}}"
-MAIN_LIBRARY = MOTION["pools"]["library"]
-
-
-def scaling_cost_files(split, size, suffix):
-    shards = range(MOTION["adapt"]["shards"])
-    return [f"{SCALE_DIR}/costs/{split}_size{size}_shard{s}{suffix}" for s in shards]
-
-
-def scaling_shards(wildcards, suffix):
-    """Cost shards of one size: its own training edges (the main study's at the main size),
-    the main test columns plus, beyond the main size, the extra test columns."""
-    size = int(wildcards.size)
-    if size == MAIN_LIBRARY:
-        train = motion_cost_files("train", "costs" if suffix == ".npz" else "timing")
-    else:
-        train = scaling_cost_files("train", size, suffix)
-    test = motion_cost_files("test", "costs" if suffix == ".npz" else "timing")
-    if size > MAIN_LIBRARY:
-        test += scaling_cost_files("test", max(SCALING_SIZES), suffix)
-    seed = {"seed": SCALE_SEED}
-    return {
-        "train": [f.format(**seed) for f in train],
-        "test": [f.format(**seed) for f in test],
-    }
+SCALE_SETTINGS = [f"sweeps/library_size/size~{s}" for s in SCALING_SIZES]
 
 
 def scaling_targets():
@@ -333,14 +322,7 @@ def scaling_targets():
     ]
 
 
-# The difficulty study (difficulty.smk): one folder per level, the first motion seed.
-from primsel.extensions.difficulty import (  # noqa: E402
-    is_main_study,
-    level_motion as motion_of_level,
-    plans_the_study_candidates,
-)
-from primsel.motion.domain import domain_config  # noqa: E402
-
+# The difficulty study (difficulty.smk): one setting per level, the first motion seed.
 DIFF = config.get("difficulty") or {"levels": {}}
 DIFF_LEVELS = list(DIFF["levels"])
 DIFF_SEED = MOTION_SEEDS[0]
@@ -349,82 +331,18 @@ DIFF_LOG = "results/logs/difficulty/{level}/seed{seed}"
 DIFF_BENCH = "results/benchmarks/difficulty/{level}/seed{seed}"
 
 
-def level_motion(level):
-    """The ``motion`` section of a level: the study's, with the level's arm and obstacles."""
-    return motion_of_level(MOTION, DIFF["levels"][level])
-
-
-def level_folder(level, seed):
-    """A level's motion-study files: the main study's seed folder for a main-study level."""
-    if is_main_study(DIFF["levels"][level]):
-        return MOTION_DIR.format(seed=seed)
-    return DIFF_DIR.format(level=level, seed=seed)
-
-
-def level_file(name):
-    """The file ``name`` of the level's motion-study files, as an input function."""
-    return lambda wc: f"{level_folder(wc.level, wc.seed)}/{name}"
-
-
-def level_baselines_file(level, seed):
-    """A level's Table III baselines (the main study's table for a main-study level)."""
-    if is_main_study(DIFF["levels"][level]):
-        return "results/tables/table3_baselines.csv"
-    return f"{level_folder(level, seed)}/table3_baselines.csv"
-
-
-def level_pools(level):
-    """``difficulty.pools`` with the level's own ``library_candidates``, if it has one."""
-    pools = dict(DIFF["pools"])
-    if "library_candidates" in DIFF["levels"][level]:
-        pools["library_candidates"] = DIFF["levels"][level]["library_candidates"]
-    return pools
-
-
-def level_plans_the_study(level):
-    """The level plans the main study's candidates: take its library from the study's shards."""
-    return plans_the_study_candidates(
-        MOTION,
-        level_motion(level),
-        MOTION["pools"]["library_candidates"],
-        level_pools(level)["library_candidates"],
-    )
-
-
-def level_plan_files(suffix):
-    """The planning shards of a level's library: the main study's when it plans the same."""
-
-    def files(wildcards):
-        folder = MOTION_DIR if level_plans_the_study(wildcards.level) else DIFF_DIR
-        return [
-            f"{folder}/plan/shard{s}{suffix}".format(**wildcards)
-            for s in range(MOTION["planning"]["shards"])
-        ]
-
-    return files
-
-
-def level_domain(wildcards):
-    return domain_config(level_motion(wildcards.level))
+def level_file(stage, name):
+    """A level's stage file ``name``, as an input function."""
+    return lambda wc: setting_file(f"difficulty/{wc.level}", stage, name)
 
 
 def level_robot(wildcards):
-    return domain_config(level_motion(wildcards.level), problems=False)
-
-
-def level_cost_files(split, suffix):
-    return [
-        f"{DIFF_DIR}/costs/{split}_shard{s}{suffix}"
-        for s in range(MOTION["adapt"]["shards"])
-    ]
-
-
-def level_fitted_files(name):
-    return expand(f"{DIFF_DIR}/{{learner}}/{name}", learner=FITTED, allow_missing=True)
+    return STAGE["data"][SETTINGS[f"difficulty/{wildcards.level}"]["data"]]["domain"]
 
 
 def difficulty_targets():
     return [
+        "results/motion/settings.md",
         "results/difficulty/table.csv",
         "results/difficulty/summary.md",
         "results/difficulty/difficulty.png",

@@ -59,7 +59,7 @@ rule figure1:
 
 rule figure2:
     input:
-        library=f"results/motion/seed{MOTION_SEEDS[0]}/library.npz",
+        library=setting_file(FIRST, "library", "library.npz"),
         code=pkg("report.motion", "report.plots", "motion.domain", "motion.study"),
     output:
         png=report(

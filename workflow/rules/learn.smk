@@ -1,6 +1,7 @@
-# Stage 2: the near/far split and the learners (fit + evaluate).
+# Stage 2 (synthetic study): the near/far split and the learners (fit + evaluate).
 # One job per (dataset, learner) over all seeds: start-up stays small beside the work,
-# and a changed learner parameter reruns only that learner's jobs.
+# and a changed learner parameter reruns only that learner's jobs. The motion study runs
+# the same scripts per data stage (motion.smk).
 
 
 rule near_far_split:
@@ -58,47 +59,3 @@ rule fit_learner:
         train_cost_key="train_cost_full",
     script:
         "../scripts/fit_learner.py"
-
-
-# The motion study reuses both rules unchanged, on its own data.npz files.
-use rule near_far_split as motion_near_far_split with:
-    input:
-        data=expand("results/motion/seed{seed}/data.npz", seed=MOTION_SEEDS),
-        code=pkg("selection.nearfar"),
-    output:
-        split=expand("results/motion/seed{seed}/split.npz", seed=MOTION_SEEDS),
-        summary="results/motion/split_summary.json",
-    log:
-        "results/logs/motion/split.log",
-    benchmark:
-        "results/benchmarks/motion/split.tsv"
-    params:
-        eps=config["near_far"]["eps"],
-        seeds=MOTION_SEEDS,
-        cost_key="train_cost",
-
-
-use rule fit_learner as motion_fit_learner with:
-    input:
-        data=expand("results/motion/seed{seed}/data.npz", seed=MOTION_SEEDS),
-        split=expand("results/motion/seed{seed}/split.npz", seed=MOTION_SEEDS),
-        code=lambda wc: learner_code(wc.learner),
-    output:
-        evals=expand(
-            "results/motion/seed{seed}/{{learner}}/eval.json", seed=MOTION_SEEDS
-        ),
-        models=expand(
-            "results/motion/seed{seed}/{{learner}}/model.npz", seed=MOTION_SEEDS
-        ),
-    log:
-        "results/logs/motion/{learner}.log",
-    benchmark:
-        "results/benchmarks/motion/{learner}.tsv"
-    params:
-        learner_params=lambda wc: config["learner_params"].get(wc.learner, {}),
-        timing=config["selection_timing"],
-        seeds=MOTION_SEEDS,
-        # Training problems have 20 of 100 edges: the train loss counts the problems whose
-        # selected primitive is among them (train_coverage in eval.json).
-        train_cost_key="train_cost",
-        group="motion",

@@ -7,7 +7,7 @@
 
 ONLINE = MOTION["online"]
 ONLINE_SEED = MOTION_SEEDS[0]
-ONLINE_DATA = f"results/motion/seed{ONLINE_SEED}/data.npz"
+ONLINE_DATA = setting_file(FIRST, "data", "data.npz")
 ONLINE_RUN = "results/motion/online/{method}_online.npz"
 # method -> kind, in table order: learners, collision-count baselines (planar_arm only:
 # they count the arm's collisions), planners
@@ -21,7 +21,7 @@ ONLINE_METHODS = list(ONLINE_KIND)
 # the saved model, for a learner only
 ONLINE_MODEL = {
     m: (
-        {"model": f"results/motion/seed{ONLINE_SEED}/{m}/model.npz"}
+        {"model": setting_file(FIRST, "data", f"{m}/model.npz")}
         if kind == "learner"
         else {}
     )

@@ -1,7 +1,5 @@
 # Stage: results/summary.md, every number read from the tables of the same run.
 
-from types import SimpleNamespace
-
 
 rule summary:
     input:
@@ -18,8 +16,8 @@ rule summary:
         scaling=f"{SCALE_DIR}/table.csv",
         scaling_time=f"{SCALE_DIR}/selection_time.csv",
         online="results/tables/online_summary.csv",
-        planning=expand(f"{MOTION_DIR}/planning_summary.json", seed=MOTION_SEEDS),
-        costs=expand(f"{MOTION_DIR}/costs_summary.json", seed=MOTION_SEEDS),
+        planning=main_files("library", "planning_summary.json"),
+        costs=main_files("data", "costs_summary.json"),
         sweeps=expand("results/sweeps/{name}/table.csv", name=list(SWEEPS)),
         code=pkg("report.summary", "report.conclusions"),
     output:

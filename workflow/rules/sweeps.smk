@@ -1,34 +1,8 @@
 # Stage: parameter sweeps of either study (snakemake.utils.Paramspace), one folder per
-# cell, results/sweeps/{sweep}/{param}~{value}/: a motion cell first computes its costs
-# (motion_sweep_data; the cell at the study's own settings takes them from the study's
-# cost shards), then every cell fits and evaluates the sweep's learners
-# (sweep_cell), and each sweep has one table and plot (sweep_table).
-
-
-rule motion_sweep_data:
-    input:
-        unpack(motion_sweep_data_input),
-    output:
-        data="results/sweeps/{sweep}/{cell}/data.npz",
-        summary="results/sweeps/{sweep}/{cell}/costs_summary.json",
-        timing="results/sweeps/{sweep}/{cell}/costs_timing.json",
-    log:
-        "results/logs/sweeps/{sweep}/{cell}_data.log",
-    benchmark:
-        "results/benchmarks/sweeps/{sweep}/{cell}_data.tsv"
-    wildcard_constraints:
-        sweep="|".join(MOTION_SWEEPS) or "(?!)",
-        cell=r"[a-z_]+~[-0-9.e+]+",
-    # long jobs first, so short ones fill the cores at the end
-    priority: 10
-    conda:
-        ENV_FILE
-    # the cell at the study's own settings only assembles the study's cost shards
-    threads: lambda wc: 1 if sweep_cell_is_study(wc) else 2
-    params:
-        setup=motion_sweep_data_setup,
-    script:
-        "../scripts/motion_sweep_data.py"
+# cell, results/sweeps/{sweep}/{param}~{value}/: every cell fits and evaluates the sweep's
+# learners (sweep_cell; a motion cell reads its data stage, a motion setting of
+# common.smk, so the cell at the study's own settings reads the study's costs), and each
+# sweep has one table and plot (sweep_table).
 
 
 rule sweep_cell:

@@ -44,17 +44,17 @@ rule synthetic_table:
 
 rule motion_table:
     input:
-        evals=expand(
-            "results/motion/seed{seed}/{learner}/eval.json",
-            seed=MOTION_SEEDS,
-            learner=FITTED,
-        ),
-        models=expand(
-            "results/motion/seed{seed}/{learner}/model.npz",
-            seed=MOTION_SEEDS,
-            learner=FITTED,
-        ),
-        data=expand("results/motion/seed{seed}/data.npz", seed=MOTION_SEEDS),
+        evals=[
+            setting_file(s, "data", f"{m}/eval.json")
+            for s in MAIN_SETTINGS
+            for m in FITTED
+        ],
+        models=[
+            setting_file(s, "data", f"{m}/model.npz")
+            for s in MAIN_SETTINGS
+            for m in FITTED
+        ],
+        data=main_files("data", "data.npz"),
         paper="workflow/resources/paper_results.csv",
         code=learner_code(*FITTED, extra=("report.tables", "extensions.intervals")),
     output:
@@ -88,14 +88,10 @@ rule motion_table:
 
 rule speedup:
     input:
-        data=f"results/motion/seed{MOTION_SEEDS[0]}/data.npz",
-        timing=f"results/motion/seed{MOTION_SEEDS[0]}/costs_timing.json",
-        planning=f"results/motion/seed{MOTION_SEEDS[0]}/planning_timing.json",
-        models=expand(
-            "results/motion/seed{seed}/{learner}/model.npz",
-            seed=MOTION_SEEDS[0],
-            learner=FITTED,
-        ),
+        data=setting_file(FIRST, "data", "data.npz"),
+        timing=setting_file(FIRST, "data", "costs_timing.json"),
+        planning=setting_file(FIRST, "library", "planning_timing.json"),
+        models=[setting_file(FIRST, "data", f"{m}/model.npz") for m in FITTED],
         code=learner_code(*FITTED, extra=("motion.speedup",)),
     output:
         csv="results/tables/speedup.csv",
@@ -142,24 +138,11 @@ rule speedup_report:
         "../scripts/speedup_report.py"
 
 
-rule motion_baselines:
+# Table III with the baselines: the main study's first seed's (its data stage, motion.smk).
+rule motion_baselines_table:
     input:
-        data=f"results/motion/seed{MOTION_SEEDS[0]}/data.npz",
-        split=f"results/motion/seed{MOTION_SEEDS[0]}/split.npz",
-        evals=expand(
-            "results/motion/seed{seed}/{learner}/eval.json",
-            seed=MOTION_SEEDS[0],
-            learner=FITTED,
-        ),
-        models=expand(
-            "results/motion/seed{seed}/{learner}/model.npz",
-            seed=MOTION_SEEDS[0],
-            learner=FITTED,
-        ),
-        code=learner_code(
-            *FITTED,
-            extra=("extensions.baselines", "extensions.intervals", *MOTION_CODE),
-        ),
+        csv=setting_file(FIRST, "data", "table3_baselines.csv"),
+        timing=setting_file(FIRST, "data", "table3_baselines_timing.json"),
     output:
         csv="results/tables/table3_baselines.csv",
         timing="results/tables/table3_baselines_timing.json",
@@ -170,20 +153,8 @@ rule motion_baselines:
     conda:
         ENV_FILE
     threads: 1
-    params:
-        **INTERVALS,
-        learners=FITTED,
-        # Lightning and the full scan count the arm's collisions (MOTION_HAS_ARM)
-        baselines={
-            k: v
-            for k, v in MOTION["baselines"].items()
-            if MOTION_HAS_ARM or k not in COLLISION_COUNT
-        },
-        repeats=MOTION["timing_repeats"],
-        timing_queries=config["selection_timing"]["queries"],
-        domain=MOTION_ROBOT,
-    script:
-        "../scripts/motion_baselines.py"
+    shell:
+        "(cp {input.csv} {output.csv} && cp {input.timing} {output.timing}) > {log} 2>&1"
 
 
 rule motion_baselines_report:
@@ -208,14 +179,10 @@ rule motion_baselines_report:
 
 rule motion_topk:
     input:
-        data=f"results/motion/seed{MOTION_SEEDS[0]}/data.npz",
-        timing=f"results/motion/seed{MOTION_SEEDS[0]}/costs_timing.json",
-        planning=f"results/motion/seed{MOTION_SEEDS[0]}/planning_timing.json",
-        models=expand(
-            "results/motion/seed{seed}/{learner}/model.npz",
-            seed=MOTION_SEEDS[0],
-            learner=FITTED,
-        ),
+        data=setting_file(FIRST, "data", "data.npz"),
+        timing=setting_file(FIRST, "data", "costs_timing.json"),
+        planning=setting_file(FIRST, "library", "planning_timing.json"),
+        models=[setting_file(FIRST, "data", f"{m}/model.npz") for m in FITTED],
         code=learner_code(
             *FITTED, extra=("extensions.retrieval", "extensions.intervals")
         ),

@@ -2,7 +2,7 @@
 
 import pandas as pd
 
-from primsel.extensions.difficulty import is_main_study, level_rows, planner_level_row
+from primsel.extensions.difficulty import level_rows, planner_level_row
 from primsel.extensions.difficulty_online import crossovers
 from primsel.io import read_json, write_csv, write_text
 from primsel.report.difficulty import difficulty_markdown
@@ -32,10 +32,9 @@ for out, df in (
     (snakemake.output.crossovers, cross),
 ):
     write_csv(out, df)
-main_levels = [name for name, spec in p.levels.items() if is_main_study(spec)]
 write_text(
     snakemake.output.md,
-    difficulty_markdown(methods, cross, planners, p.level, main_levels, speedups),
+    difficulty_markdown(methods, cross, planners, p.level, p.main_levels, speedups),
 )
 plot_difficulty(methods, losses, p.level, snakemake.output.png, snakemake.output.pdf)
 log.info("\n%s\n%s", methods.to_string(), cross.to_string())

@@ -1,7 +1,8 @@
 """Adaptation failure rates (cost) of one shard of (primitive, problem) pairs.
 
-Serves the main study (the library's pairs) and the library-size scaling (a size's
-training edges, and the test columns beyond the main library) through ``params``.
+One cost stage (primsel.study_settings): a split's pairs on the first ``n_problems``
+problems, against the first ``n_library`` primitives of the planned pool (test: the
+columns from ``first_test_primitive``).
 """
 
 import numpy as np
@@ -16,14 +17,14 @@ log = setup_logging(snakemake.log[0])
 limit_threads(snakemake.threads)
 
 p = snakemake.params
-split, shard = snakemake.wildcards.split, int(snakemake.wildcards.shard)
+split, shard = p.split, int(snakemake.wildcards.shard)
 domain = make_domain(p.domain)  # the domain's config (primsel.motion.domain.domain_config)
-library = load_npz(snakemake.input.library)
+library = load_npz(snakemake.input.pool)
 paths = domain.unpack_paths(library["path_points"], library["path_offsets"])
 if p.n_library > len(paths):
     raise ValueError(f"library size {p.n_library} exceeds the {len(paths)} planned primitives")
 paths = paths[: p.n_library]
-problems = pool_problems(load_npz(snakemake.input.problems), split, domain)
+problems = pool_problems(load_npz(snakemake.input.problems), split, domain)[: p.n_problems]
 prob, prim = cost_pairs(
     split, p.seed, len(problems), p.n_library, p.edges_per_problem, p.first_test_primitive
 )

@@ -13,8 +13,6 @@ domain = make_domain(p.domain)
 problems = pool_problems(load_npz(snakemake.input.problems), "library", domain)
 ids = shard_ranges(len(problems), p.n_shards)[int(snakemake.wildcards.shard)]
 log.info("planning candidates %d..%d with %s", ids.start, ids.stop - 1, p.planning)
-arrays, timing = plan_shard(
-    problems, ids, domain, int(snakemake.wildcards.seed), p.planning, p.resolution
-)
+arrays, timing = plan_shard(problems, ids, domain, int(p.seed), p.planning, p.resolution)
 save_npz(snakemake.output.shard, **arrays)
 write_json(snakemake.output.timing, timing)

@@ -14,6 +14,6 @@ sizes = {
     "train": p.pools["train"],
     "test": p.pools["test"],
 }
-arrays, summary = sample_pools(make_domain(p.domain), int(snakemake.wildcards.seed), sizes)
+arrays, summary = sample_pools(make_domain(p.domain), int(p.seed), sizes)
 save_npz(snakemake.output.problems, **arrays)
 write_json(snakemake.output.summary, summary)

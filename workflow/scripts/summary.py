@@ -20,8 +20,12 @@ sweeps = [
     Sweep(name, pd.read_csv(path), p.sweeps[name])
     for name, path in zip(p.sweeps, i.sweeps, strict=True)
 ]
-runs = {
-    seed: {"planning": read_json(plan), "costs": read_json(costs)}
+runs = {  # with the files, relative to results/ as the summary links them
+    seed: {
+        "planning": read_json(plan),
+        "costs": read_json(costs),
+        "files": [f.removeprefix("results/") for f in (plan, costs)],
+    }
     for seed, plan, costs in zip(p.motion_seeds, i.planning, i.costs, strict=True)
 }
 run = RunTables(

@@ -14,10 +14,9 @@ beyond that and combines the levels:
   tables, with the level's adaptation throughput from its cost timing;
 * :func:`level_motion`: the ``motion`` section of a level (the study's, with the level's
   arm and obstacles);
-* :func:`plans_the_study_candidates`: whether a level's library can be taken from the main
-  study's planning (the same arm, obstacles and candidates), instead of planning the same
-  problems a second time; a level with ``main_study: true`` is the main study itself
-  (:func:`is_main_study`).
+* :func:`is_main_study`: a level with ``main_study: true`` takes the main study's pools,
+  library and trials (:mod:`primsel.study_settings` then resolves it to the main study);
+  :func:`same_domain`: whether its arm and obstacles are the study's (the config check).
 """
 
 from __future__ import annotations
@@ -172,34 +171,6 @@ def planner_level_row(level: str, planners: Mapping, costs_timing: Mapping) -> d
     }
 
 
-def plans_the_study_candidates(
-    study_motion: Mapping, level_motion: Mapping, study_candidates: int, level_candidates: int
-) -> bool:
-    """Whether a level plans exactly the main study's library candidates.
-
-    The candidates are drawn from the seed, the pool sizes and the obstacle distribution,
-    and planned with the arm and ``motion.planning``; a level shares the study's seed and
-    planning settings by construction. So when its domain (:func:`same_domain`) and its
-    candidate count equal the study's, its planning shards would be the study's bit for
-    bit, and the workflow builds its library from the study's shards.
-
-    Parameters
-    ----------
-    study_motion, level_motion : mapping
-        The ``motion`` config section of the study and of the level.
-    study_candidates, level_candidates : int
-        ``library_candidates`` of the study's pools and of the level's.
-
-    Returns
-    -------
-    bool
-        True when both plan the same candidates on the same arm.
-    """
-    return int(study_candidates) == int(level_candidates) and same_domain(
-        study_motion, level_motion
-    )
-
-
 def same_domain(motion_a: Mapping, motion_b: Mapping) -> bool:
     """Whether two ``motion`` config sections give the same domain.
 
@@ -245,9 +216,10 @@ def level_motion(motion: Mapping, level: Mapping) -> dict:
 def is_main_study(level: Mapping) -> bool:
     """Whether a level is the main study itself (``main_study: true``).
 
-    Such a level takes the main study's first seed as it is (its library, costs, learners
-    and Table III baselines, at ``motion.pools`` and ``motion.adapt.n_trials``) and adds
-    only its online comparison; its arm and obstacles must be the study's.
+    Such a level takes the main study's pools, library and trials (``motion.pools``,
+    ``motion.adapt.n_trials``); its arm and obstacles must be the study's, so it resolves
+    to the main study's first seed (:mod:`primsel.study_settings`) and adds only its
+    online comparison.
 
     Parameters
     ----------
@@ -271,6 +243,5 @@ __all__ = [
     "planner_level_row",
     "planner_rows",
     "planner_summary",
-    "plans_the_study_candidates",
     "same_domain",
 ]

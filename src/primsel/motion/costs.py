@@ -288,6 +288,79 @@ def assemble_data(
     return out, summary
 
 
+def first_problems(problems_arrays: dict, n_train: int, n_test: int) -> dict:
+    """A ``problems.npz`` cut to its first ``n_train`` / ``n_test`` problems.
+
+    Parameters
+    ----------
+    problems_arrays : dict of arrays
+        ``grid`` and, per split, the packed problems ``{split}_<key>`` and features
+        ``{split}_X`` (first axis the problem).
+    n_train, n_test : int
+        Number of leading problems kept per split.
+
+    Returns
+    -------
+    dict of arrays
+        ``grid`` and every ``train_*`` / ``test_*`` array, cut (the library candidates'
+        arrays are dropped: :func:`assemble_data` does not read them).
+
+    Raises
+    ------
+    ValueError
+        If a count is outside [1, the split's size].
+    """
+    out = {"grid": problems_arrays["grid"]}
+    for split, n in (("train", n_train), ("test", n_test)):
+        have = problems_arrays[f"{split}_X"].shape[0]
+        if not 1 <= n <= have:
+            raise ValueError(f"n_{split} must lie in [1, {have}], got {n}")
+        for key, arr in problems_arrays.items():
+            if key.startswith(f"{split}_"):
+                out[key] = arr[:n]
+    return out
+
+
+def assemble_first(
+    problems_arrays: dict,
+    library: dict,
+    train_shards: Sequence[dict],
+    test_shards: Sequence[dict],
+    *,
+    n_train: int,
+    n_test: int,
+) -> tuple[dict, dict]:
+    """:func:`assemble_data` of the first ``n_train`` / ``n_test`` problems.
+
+    Pair costs are keyed by problem, so shards computed for more problems hold the costs
+    of the first ones exactly: the pairs beyond are left out.
+
+    Parameters
+    ----------
+    problems_arrays, library, train_shards, test_shards
+        As in :func:`assemble_data`.
+    n_train, n_test : int
+        Leading problems kept per split (see :func:`first_problems`).
+
+    Returns
+    -------
+    data, summary : dict
+        As :func:`assemble_data`, over the kept problems.
+    """
+    return assemble_data(
+        first_problems(problems_arrays, n_train, n_test),
+        library,
+        [_pairs_of_first(s, n_train) for s in train_shards],
+        [_pairs_of_first(s, n_test) for s in test_shards],
+    )
+
+
+def _pairs_of_first(shard: dict, n_problems: int) -> dict:
+    """The pairs of a cost shard whose problem index is below ``n_problems``."""
+    keep = np.asarray(shard["pair_problem"]) < n_problems
+    return {key: np.asarray(v)[keep] for key, v in shard.items()}
+
+
 def _pairs_below(shard: dict, k: int) -> dict:
     """The pairs of a cost shard whose primitive index is below ``k``."""
     keep = np.asarray(shard["pair_primitive"]) < k

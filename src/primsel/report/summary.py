@@ -111,7 +111,8 @@ class RunTables:
     online : pandas.DataFrame
         ``tables/online_summary.csv``.
     motion_runs : dict
-        Per motion seed: ``{"planning": planning_summary.json, "costs": costs_summary.json}``.
+        Per motion seed: ``{"planning": planning_summary.json, "costs": costs_summary.json,
+        "files": their paths below results/}`` (the summary links the files).
     sweeps : list of Sweep
         The synthetic and motion sweeps, in config order.
     level : float
@@ -252,10 +253,7 @@ def _runs_statement(motion_runs: dict) -> str:
     for seed, r in sorted(motion_runs.items()):
         costs = costs_statement(r["costs"]["train"], r["costs"]["test"])
         lines.append(f"- Seed {seed}: {library_statement(r['planning'])}; {costs}.")
-        files += [
-            f"motion/seed{seed}/planning_summary.json",
-            f"motion/seed{seed}/costs_summary.json",
-        ]
+        files += r.get("files", [])
     return "\n".join(lines) + "\n" + _files(*files) + "\n"
 
 
