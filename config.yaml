@@ -155,9 +155,10 @@ sweeps:
     values: [0.1, 0.5, 0.9]
     learners: [random, euclidean, lmnn_global, lmnn_local, constant, cost_ridge]
 
-# Sweeps of the motion study's adaptation settings: each value recomputes the adaptation
-# costs of the first n_train / n_test problems against the study's library (the study's own
-# value reproduces its costs there), then fits the sweep's learners; one folder per value,
+# Sweeps of the motion study's adaptation settings: each value is a motion setting whose
+# data are the adaptation costs of the first n_train / n_test problems against the study's
+# library (the study's own value is the study's costs there, so they are not computed
+# again), then the sweep's learners are fitted; one folder of evaluations per value,
 # results/sweeps/{sweep}/{param}~{value}/. Parameters: max_rounds (the budget), sigma_deg,
 # taper, merge_gap, length_cap, n_trials, edges_per_problem. (The library size is swept by
 # motion.scaling.)
