@@ -138,7 +138,12 @@ rule speedup_report:
         "../scripts/speedup_report.py"
 
 
-# Table III with the baselines: the main study's first seed's (its data stage, motion.smk).
+# Table III with the baselines: the main study's first seed's (its data stage, motion.smk),
+# copied where the tables are; a copy runs no package code, so it runs on the local host.
+localrules:
+    motion_baselines_table,
+
+
 rule motion_baselines_table:
     input:
         csv=setting_file(FIRST, "data", "table3_baselines.csv"),
