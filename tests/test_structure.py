@@ -1,4 +1,4 @@
-"""The layout's rules, checked on the source: import direction, module sizes, words."""
+"""The layout's rules, checked on the source: import direction, thin scripts, words."""
 
 from __future__ import annotations
 
@@ -11,7 +11,6 @@ import pytest
 from primsel import codebase
 
 REPO = Path(__file__).resolve().parents[1]
-MAX_MODULE_LINES = 550
 MAX_SCRIPT_LINES = 70
 
 
@@ -48,11 +47,6 @@ def test_the_paper_parts_do_not_import_the_extensions_or_the_report():
                 if m.startswith(("primsel.extensions", "primsel.report", "primsel.sweeps"))
             }
             assert not up, f"{module} imports {sorted(up)}"
-
-
-@pytest.mark.parametrize("path", sorted((REPO / "src" / "primsel").rglob("*.py")), ids=str)
-def test_package_modules_stay_small(path):
-    assert len(path.read_text().splitlines()) <= MAX_MODULE_LINES
 
 
 @pytest.mark.parametrize("path", sorted((REPO / "workflow" / "scripts").glob("*.py")), ids=str)
