@@ -141,8 +141,10 @@ def test_the_main_study_level_is_the_main_studys_first_seed(study):
             "planners.json",
         ]
     # one data stage per distinct level: the main study's and the other two
-    data = res / "motion" / "data"
-    assert len([p for p in data.iterdir() if (p / "data.npz").exists()]) == 3
+    keys = {settings[f"difficulty/{name}"]["data"] for name in cfg["difficulty"]["levels"]}
+    assert len(keys) == 3 and main["data"] in keys
+    for key in keys:
+        assert (res / "motion" / "data" / key / "data.npz").exists()
     losses = pd.read_csv(res / "difficulty" / "losses.csv")
     paper = losses[losses["level"] == "paper"].set_index("method")
     assert paper["main_study"].all() and not losses[losses["level"] != "paper"]["main_study"].any()
