@@ -21,7 +21,7 @@ import numpy as np
 from numba.extending import overload
 
 from primsel.motion.adaptation import seam
-from primsel.motion.problems import Problem
+from primsel.motion.problems import require_problems
 
 
 def segments_hit(
@@ -90,9 +90,7 @@ class Discs(NamedTuple):
         TypeError
             If an element is not a :class:`~primsel.motion.problems.Problem`.
         """
-        for i, p in enumerate(problems):
-            if not isinstance(p, Problem):
-                raise TypeError(f"problems[{i}] is {type(p).__name__}, not Problem")
+        require_problems(problems)
         m = max(1, max((len(p.radii) for p in problems), default=0))
         cx = np.zeros((len(problems), m))
         cy = np.zeros((len(problems), m))

@@ -311,6 +311,24 @@ def features(problems: Problem | Sequence[Problem], grid: np.ndarray | None = No
     return out[0] if single else out
 
 
+def require_problems(problems: Sequence) -> None:
+    """Raise a TypeError naming the first element of ``problems`` that is not a Problem.
+
+    Parameters
+    ----------
+    problems : sequence
+        What should be problems.
+
+    Raises
+    ------
+    TypeError
+        If an element is not a :class:`Problem`.
+    """
+    for i, p in enumerate(problems):
+        if not isinstance(p, Problem):
+            raise TypeError(f"problems[{i}] is {type(p).__name__}, not Problem")
+
+
 def pack_problems(problems: Sequence[Problem]) -> dict[str, np.ndarray]:
     """Problems as padded arrays for .npz storage: centres (n, M, 2), radii (n, M), counts (n,).
 

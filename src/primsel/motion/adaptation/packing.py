@@ -15,7 +15,7 @@ import numpy as np
 from primsel.motion.adaptation.params import AdaptParams
 from primsel.motion.collision import check_path_array, densify
 from primsel.motion.geometry import N_LINKS
-from primsel.motion.problems import Problem
+from primsel.motion.problems import Problem, require_problems
 
 
 class ObstacleTables(NamedTuple):
@@ -54,9 +54,7 @@ class ObstacleTables(NamedTuple):
         TypeError
             If an element is not a :class:`~primsel.motion.problems.Problem`.
         """
-        for i, p in enumerate(problems):
-            if not isinstance(p, Problem):
-                raise TypeError(f"problems[{i}] is {type(p).__name__}, not Problem")
+        require_problems(problems)
         m = max(1, max((p.n_obstacles for p in problems), default=0))
         n = len(problems)
         reach = np.cumsum(np.asarray(lengths, dtype=np.float64).reshape(-1))
