@@ -19,6 +19,7 @@ import pytest
 import yaml
 
 from workflow.utils import (
+    ENGINE_ARGS,
     REPO,
     SNAKEMAKE,
     compare_outputs,
@@ -89,7 +90,7 @@ def test_killed_run_resumes_to_the_uninterrupted_outputs(small_reference, tmp_pa
     #    runs (its outputs are marked incomplete from the job's start to its end).
     with open(tmp_path / "killed.log", "w") as log:
         proc = subprocess.Popen(
-            [SNAKEMAKE, "--cores", "2"],
+            [SNAKEMAKE, "--cores", "2", *ENGINE_ARGS],
             cwd=work,
             env=env,
             stdout=log,

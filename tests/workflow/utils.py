@@ -18,6 +18,10 @@ SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
 # A guard against a hung run, not a speed limit: a tiny build on a loaded 2-core machine
 # takes far longer than on an idle one, and tests must not fail because a machine is slow.
 RUN_TIMEOUT_S = 2 * 3600
+# The local profile's scheduler settings (they keep the engine's own CPU low); the rest of
+# the profile is left out, since tests choose options such as --rerun-incomplete themselves.
+_PROFILE = yaml.safe_load((REPO / "profiles" / "default" / "config.yaml").read_text())
+ENGINE_ARGS = [f"--{key}={_PROFILE[key]}" for key in ("max-jobs-per-timespan", "scheduler")]
 
 
 def motion_settings(work: Path) -> dict:
@@ -65,7 +69,7 @@ def run_snakemake(
     if env is None and saved.exists():
         env = json.loads(saved.read_text())
     proc = subprocess.run(
-        [SNAKEMAKE, "--cores", "2", *args],
+        [SNAKEMAKE, "--cores", "2", *ENGINE_ARGS, *args],
         cwd=workdir,
         env=env,
         capture_output=True,

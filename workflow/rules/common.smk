@@ -1,6 +1,7 @@
 # Config validation and helpers shared by all stages.
 
 import sys
+import threading
 from functools import cache
 from pathlib import Path
 from types import SimpleNamespace
@@ -49,6 +50,23 @@ try:
     check_config(config)
 except ConfigError as err:
     raise ValueError(f"invalid config: {err}") from None
+
+
+def stop_rescheduling_timers():
+    """Cancel the scheduler's pending re-evaluation timers (profiles/default sets their
+    timespan): the run is over, and Python would otherwise wait for them before exiting.
+    """
+    for thread in threading.enumerate():
+        if isinstance(thread, threading.Timer):
+            thread.cancel()
+
+
+onsuccess:
+    stop_rescheduling_timers()
+
+
+onerror:
+    stop_rescheduling_timers()
 
 
 ENV_FILE = "../../environment.yml"
