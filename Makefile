@@ -36,7 +36,7 @@ study: bootstrap
 	$(BIN)/snakemake --cores $(CORES)
 
 test: bootstrap-dev
-	$(BIN)/pytest -n $(CORES) --dist loadgroup
+	$(BIN)/pytest -n $(CORES) --dist loadgroup --durations=25
 
 lint: bootstrap-dev
 	$(BIN)/ruff check src tests workflow/scripts benchmarks analysis
