@@ -29,12 +29,13 @@ import time
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from primsel.extensions.collision_count import FullScanSelector, LightningSelector, NCASelector
 from primsel.motion.arm import DEFAULT_ARM
 from primsel.motion.collision import densify
 from primsel.motion.problems import ProblemSampler
 from primsel.selection import EuclideanSelector
+from primsel.selection.collision_count import FullScanSelector, LightningSelector
 from primsel.selection.evaluation import adaptation_loss
+from primsel.selection.nca import NCASelector
 
 
 def motion_shape(seed, k=100, n=500, n_test=500, raw_dim=10, n_noise=90, edges=20):

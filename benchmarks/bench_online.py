@@ -35,7 +35,6 @@ from pathlib import Path
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from primsel.extensions.collision_count import FullScanSelector, LightningSelector
 from primsel.extensions.online.pipeline import run_online, run_planner_baseline
 from primsel.extensions.online.stats import summarize
 from primsel.motion.adaptation import DEFAULT_PARAMS, failure_rates
@@ -44,6 +43,7 @@ from primsel.motion.planning import plan
 from primsel.motion.problems import ProblemSampler, features, unpack_paths, unpack_problems
 from primsel.seeding import rng
 from primsel.selection import EuclideanSelector, load_learner
+from primsel.selection.collision_count import FullScanSelector, LightningSelector
 
 
 def planned_library(n: int, n_vertices: int, seed: int):

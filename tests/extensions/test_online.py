@@ -6,7 +6,6 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from primsel.extensions.collision_count import FullScanSelector, LightningSelector
 from primsel.extensions.online import (
     make_select_fn,
     online_rows,
@@ -26,6 +25,7 @@ from primsel.motion.point_robot import PointDiscDomain
 from primsel.motion.problems import Problem, features
 from primsel.report.online import online_markdown, outcomes, plot_online_times
 from primsel.selection import EuclideanSelector
+from primsel.selection.collision_count import FullScanSelector, LightningSelector
 
 
 @pytest.fixture(scope="module")

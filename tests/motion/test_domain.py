@@ -117,7 +117,7 @@ ARM_INTERNALS = (
     "primsel.motion.adaptation",
     "primsel.motion.planar_arm",
     "primsel.motion.point_robot",
-    "primsel.extensions.collision_count",
+    "primsel.selection.collision_count",
 )
 
 

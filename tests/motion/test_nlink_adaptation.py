@@ -16,12 +16,6 @@ import numba
 import numpy as np
 import pytest
 
-from primsel.extensions.collision_count import (
-    FullScanSelector,
-    LightningSelector,
-    count_invalid_states,
-    count_invalid_states_q,
-)
 from primsel.motion.adaptation import AdaptParams, adapt_once, adaptation_diagnostics, failure_rates
 from primsel.motion.adaptation.arm_robot import arm_robot
 from primsel.motion.adaptation.batch import (
@@ -48,6 +42,12 @@ from primsel.motion.geometry import joint_positions
 from primsel.motion.planar_arm import PlanarArmDomain, arm_of
 from primsel.motion.problems import Problem, ProblemSampler
 from primsel.motion.rng import normal_pair_np, seed_key, trial_key
+from primsel.selection.collision_count import (
+    FullScanSelector,
+    LightningSelector,
+    count_invalid_states,
+    count_invalid_states_q,
+)
 
 SIZES = (2, 7, 10)
 PARAMS = AdaptParams(max_rounds=20)

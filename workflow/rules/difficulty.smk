@@ -85,7 +85,7 @@ rule difficulty_online:
                 "extensions.difficulty",
                 "extensions.difficulty_online",
                 "extensions.online.study",
-                "extensions.collision_count",
+                "selection.collision_count",
                 *MOTION_CODE,
             ),
         ),

@@ -189,7 +189,7 @@ rule motion_topk:
         planning=setting_file(FIRST, "library", "planning_timing.json"),
         models=[setting_file(FIRST, "data", f"{m}/model.npz") for m in FITTED],
         code=learner_code(
-            *FITTED, extra=("extensions.retrieval", "extensions.intervals")
+            *FITTED, extra=("selection.topk", "extensions.intervals")
         ),
     output:
         csv="results/tables/topk.csv",

@@ -8,12 +8,12 @@ over test problems against Euclidean and the constant choice.
 
 import pandas as pd
 
-from primsel.extensions.baselines import baseline_rows
 from primsel.extensions.intervals import paired_comparison_columns, per_problem_regret
 from primsel.io import load_npz, read_json, write_csv, write_json
 from primsel.motion.domain import make_domain
 from primsel.runtime import limit_threads, setup_logging
 from primsel.selection import load_learner
+from primsel.selection.baselines import baseline_rows
 from primsel.selection.nearfar import NearFarSplit
 from primsel.selection.registry import COST_PREDICTORS
 

@@ -3,10 +3,10 @@
 import pandas as pd
 
 from primsel.extensions.intervals import paired_comparison_columns
-from primsel.extensions.retrieval import topk_failure, topk_rows
 from primsel.io import load_npz, read_json, write_csv
 from primsel.runtime import limit_threads, setup_logging
 from primsel.selection import load_learner
+from primsel.selection.topk import topk_failure, topk_rows
 
 log = setup_logging(snakemake.log[0])
 limit_threads(snakemake.threads)

@@ -2,8 +2,6 @@
 
 Modules
 -------
-collision_count  Lightning-style retrieval and the full collision scan (docs/baselines.md)
-retrieval        top-k retrieval with fallback, selection-time models (library scaling)
 adaptation_sweep the data of the motion sweeps of adaptation settings
 online           the measured select -> adapt -> plan pipeline: run loops, planners,
                  statistics (docs/online.md; its Markdown and figure: primsel.report.online)

@@ -13,8 +13,8 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from primsel.extensions.collision_count import select_for_test_problems
 from primsel.extensions.intervals import paired_comparison_columns, per_problem_regret
+from primsel.selection.collision_count import select_for_test_problems
 from primsel.selection.evaluation import (
     recorded_selection_time,
     selection_row,

@@ -185,7 +185,7 @@ def plot_topk(df: pd.DataFrame, png, pdf=None) -> None:
     Parameters
     ----------
     df : pandas.DataFrame
-        :func:`primsel.extensions.retrieval.topk_rows` rows: learner, k, failure_rate,
+        :func:`primsel.selection.topk.topk_rows` rows: learner, k, failure_rate,
         expected_s (s).
     png : str or path-like
         PNG file.

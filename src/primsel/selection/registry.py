@@ -112,7 +112,7 @@ SELECTORS: dict[str, SelectorEntry] = {
         SelectorEntry(
             "lightning",
             "Lightning-style (random candidates)",
-            "primsel.extensions.collision_count",
+            "primsel.selection.collision_count",
             "LightningSelector",
             False,
             "geometry",
@@ -120,7 +120,7 @@ SELECTORS: dict[str, SelectorEntry] = {
         SelectorEntry(
             "fullscan",
             "Full scan (fewest invalid states)",
-            "primsel.extensions.collision_count",
+            "primsel.selection.collision_count",
             "FullScanSelector",
             False,
             "geometry",

@@ -88,7 +88,7 @@ def make_select_fn(
           one query as online (a global metric queries its k-d tree);
         * a selector of the geometry, with ``prepare(paths, problems, domain, query_ids)``
           and ``select_problems`` (the collision-count selectors of
-          :mod:`primsel.extensions.collision_count`, Lightning and the full scan, which
+          :mod:`primsel.selection.collision_count`, Lightning and the full scan, which
           need the planar_arm domain): its ``prepare`` densifies the library and makes
           Lightning's candidate draws here, outside any timing, as ``select_problems``
           does; ``select(i)`` is then the timed part of ``select_problems`` for problem i

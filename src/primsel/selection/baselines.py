@@ -1,15 +1,16 @@
-"""Table III beside the selectors a user would pick instead (not from the paper).
+"""Table III beside the selectors a user would pick instead: one table of every selector.
 
 The paper's learners keep the losses of their own evaluation; NCA is fitted here on the
 same split; Lightning-style retrieval and the full scan select by collision counting. Every
-row carries the selection time per single query (a measurement, kept apart).
+row carries the selection time per single query (a measurement, kept apart) and whether the
+method is from the paper (``in_paper`` of :mod:`primsel.selection.registry`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from primsel.extensions.collision_count import select_for_test_problems
+from primsel.selection.collision_count import select_for_test_problems
 from primsel.selection.evaluation import (
     adaptation_loss,
     recorded_selection_time,

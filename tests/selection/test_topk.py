@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from primsel.extensions.retrieval import (
+from primsel.selection import EuclideanSelector
+from primsel.selection.topk import (
     topk_expected_time,
     topk_failure,
     topk_rows,
 )
-from primsel.selection import EuclideanSelector
 
 
 @pytest.fixture()

@@ -1,10 +1,13 @@
-"""Retrieval by collision counting, as in OMPL's Lightning (not from the paper).
+"""Retrieval by collision counting, as in OMPL's Lightning.
 
 :class:`LightningSelector` (``lightning``) and :class:`FullScanSelector` (``fullscan``) need
 the motion geometry (stored paths, obstacles), not problem features, so they are not
 :class:`~primsel.selection.base.PrimitiveSelector` objects: they answer
 :meth:`CollisionCountSelector.select_problems` with the library's paths and the new
-problems.  Results built from them are marked as not from the paper.
+problems (:mod:`primsel.selection.registry` lists them with ``inputs="geometry"``, and
+with ``in_paper=False``: results built from them are marked as not from the paper).
+Selection may import the motion package for this; the motion package never imports
+selection.
 
 They count collisions of the compiled arm, of any number of links (the paper's 4 links with
 the scalar 4-link check, n links with its n-link form, the same arithmetic): they take an

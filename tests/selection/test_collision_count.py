@@ -7,15 +7,15 @@ import math
 import numpy as np
 import pytest
 
-from primsel.extensions.collision_count import (
-    CollisionCountSelector,
-    FullScanSelector,
-    LightningSelector,
-)
 from primsel.motion.arm import Arm
 from primsel.motion.collision import path_collision_mask
 from primsel.motion.problems import Problem, ProblemSampler
 from primsel.selection import LEARNERS
+from primsel.selection.collision_count import (
+    CollisionCountSelector,
+    FullScanSelector,
+    LightningSelector,
+)
 from primsel.selection.registry import SELECTORS, make_selector
 
 RES = 0.05

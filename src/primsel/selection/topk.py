@@ -1,8 +1,10 @@
-"""Top-k retrieval with fallback (not from the paper).
+"""Top-k retrieval with fallback: a learner's ranking used beyond its first choice.
 
-Not in the paper.  The paper tries one primitive and plans from scratch when its adaptation
-fails; here a learner's ranking is used further: try the k nearest primitives under its
-metric in order, adapting each once, and plan only when all k fail.
+The paper tries one primitive and plans from scratch when its adaptation fails; here a
+learner's ranking is used further: try the k nearest primitives under its metric in order,
+adapting each once, and plan only when all k fail. It is a way of using any selector's
+ranking (``select_topk``), not a selector of its own, so :mod:`primsel.selection.registry`
+has no entry for it; the paper has no top-k.
 
 Reading of the failure rates (why the product is exact, not an approximation)
 ------------------------------------------------------------------------------
