@@ -29,7 +29,7 @@ from collections.abc import Iterable, Mapping
 import numpy as np
 import pandas as pd
 
-from primsel.extensions.intervals import (
+from primsel.intervals import (
     paired_comparison_columns,
     per_problem_regret,
     seed_paired_difference,
@@ -160,7 +160,7 @@ def evaluate_cell(
         (every training cost is known), ``train_cost`` in the motion study.
     intervals : mapping, optional
         ``level``, ``n_resamples``, ``seed``: add, per dataset, the paired bootstrap over its
-        test problems (:func:`~primsel.extensions.intervals.paired_comparison_columns`:
+        test problems (:func:`~primsel.intervals.paired_comparison_columns`:
         the test loss's interval and the differences against Euclidean, the constant
         choice and the best cost predictor present). For a study of one replicate (the
         motion sweeps), where no spread over seeds exists.

@@ -201,7 +201,7 @@ rule motion_baselines:
         models=fitted_files("model.npz"),
         code=learner_code(
             *FITTED,
-            extra=("selection.baselines", "extensions.intervals", *MOTION_CODE),
+            extra=("selection.baselines", "intervals", *MOTION_CODE),
         ),
     output:
         csv="results/motion/data/{key}/table3_baselines.csv",

@@ -10,7 +10,7 @@ rule synthetic_table:
             learner=FITTED,
         ),
         paper="workflow/resources/paper_results.csv",
-        code=pkg("report.tables", "extensions.intervals"),
+        code=pkg("report.tables", "intervals"),
     output:
         csv=report(
             "results/tables/{table}.csv",
@@ -56,7 +56,7 @@ rule motion_table:
         ],
         data=main_files("data", "data.npz"),
         paper="workflow/resources/paper_results.csv",
-        code=learner_code(*FITTED, extra=("report.tables", "extensions.intervals")),
+        code=learner_code(*FITTED, extra=("report.tables", "intervals")),
     output:
         csv=report(
             "results/tables/table3_motion.csv",
@@ -188,9 +188,7 @@ rule motion_topk:
         timing=setting_file(FIRST, "data", "costs_timing.json"),
         planning=setting_file(FIRST, "library", "planning_timing.json"),
         models=[setting_file(FIRST, "data", f"{m}/model.npz") for m in FITTED],
-        code=learner_code(
-            *FITTED, extra=("selection.topk", "extensions.intervals")
-        ),
+        code=learner_code(*FITTED, extra=("selection.topk", "intervals")),
     output:
         csv="results/tables/topk.csv",
         timing="results/tables/topk_timing.csv",

@@ -3,7 +3,7 @@ over seeds, comparison with the paper, timings."""
 
 import pandas as pd
 
-from primsel.extensions.intervals import seed_comparison_rows
+from primsel.intervals import seed_comparison_rows
 from primsel.io import read_json, write_csv, write_text
 from primsel.report.tables import (
     compare_with_paper,

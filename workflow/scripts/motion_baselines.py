@@ -8,7 +8,7 @@ over test problems against Euclidean and the constant choice.
 
 import pandas as pd
 
-from primsel.extensions.intervals import paired_comparison_columns, per_problem_regret
+from primsel.intervals import paired_comparison_columns, per_problem_regret
 from primsel.io import load_npz, read_json, write_csv, write_json
 from primsel.motion.domain import make_domain
 from primsel.runtime import limit_threads, setup_logging

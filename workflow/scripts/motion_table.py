@@ -3,7 +3,7 @@ the comparison with the paper and the timings."""
 
 import pandas as pd
 
-from primsel.extensions.intervals import paired_comparison_columns, pooled_regrets
+from primsel.intervals import paired_comparison_columns, pooled_regrets
 from primsel.io import load_npz, read_json, write_csv, write_text
 from primsel.report.tables import (
     compare_with_paper,

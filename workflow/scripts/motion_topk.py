@@ -2,7 +2,7 @@
 
 import pandas as pd
 
-from primsel.extensions.intervals import paired_comparison_columns
+from primsel.intervals import paired_comparison_columns
 from primsel.io import load_npz, read_json, write_csv
 from primsel.runtime import limit_threads, setup_logging
 from primsel.selection import load_learner

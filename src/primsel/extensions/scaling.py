@@ -13,7 +13,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from primsel.extensions.intervals import paired_comparison_columns, per_problem_regret
+from primsel.intervals import paired_comparison_columns, per_problem_regret
 from primsel.selection.collision_count import select_for_test_problems
 from primsel.selection.evaluation import (
     recorded_selection_time,
@@ -132,7 +132,7 @@ def size_rows(
         Repeats of the selection-time measurement.
     intervals : mapping, optional
         ``level``, ``n_resamples``, ``seed`` of the paired bootstrap over test problems
-        (:func:`~primsel.extensions.intervals.paired_comparison_columns`); its defaults
+        (:func:`~primsel.intervals.paired_comparison_columns`); its defaults
         when not given.
     timing_queries : int, optional
         Time the first this many test problems (all when None).

@@ -20,7 +20,7 @@ def baselines_markdown(table: pd.DataFrame, seconds: dict[str, float], level: fl
     table : DataFrame
         ``table3_baselines.csv``: method, label, from_paper, train/test loss, selected cost,
         and the interval columns of
-        :func:`~primsel.extensions.intervals.paired_comparison_columns`.
+        :func:`~primsel.intervals.paired_comparison_columns`.
     seconds : dict
         Median selection time per single query by method (a measurement).
     level : float

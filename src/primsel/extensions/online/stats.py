@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from primsel.extensions.intervals import paired_comparison_columns
+from primsel.intervals import paired_comparison_columns
 
 #: The row sets of :func:`online_summary` (column ``problems``).
 SUMMARY_SETS = ("all", "prmstar_solved")

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from primsel.extensions.intervals import (
+from primsel.intervals import (
     bootstrap_mean_interval,
     paired_comparison_columns,
     per_problem_regret,

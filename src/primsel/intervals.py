@@ -15,6 +15,10 @@ Two designs, one per study:
   is Student's t on their mean (ten seeds by default).
 
 "A beats B at level L" means the whole L interval of mean(loss_A - loss_B) is below zero.
+
+A shared module: the tables of the paper's two studies and those of the studies beyond it
+(the sweeps, library scaling, top-k, the baselines, the online pipeline) take their
+intervals from here.
 """
 
 from __future__ import annotations
