@@ -35,12 +35,12 @@ from pathlib import Path
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from primsel.extensions.online.pipeline import run_online, run_planner_baseline
-from primsel.extensions.online.stats import summarize
 from primsel.motion.adaptation import DEFAULT_PARAMS, failure_rates
 from primsel.motion.arm import DEFAULT_ARM
 from primsel.motion.planning import plan
 from primsel.motion.problems import ProblemSampler, features, unpack_paths, unpack_problems
+from primsel.online.pipeline import run_online, run_planner_baseline
+from primsel.online.stats import summarize
 from primsel.seeding import rng
 from primsel.selection import EuclideanSelector, load_learner
 from primsel.selection.collision_count import FullScanSelector, LightningSelector

@@ -37,16 +37,64 @@ def test_the_cycle_finder_sees_a_cycle_through_a_function_level_import(tmp_path,
         codebase.direct_imports.cache_clear()
 
 
-def test_the_paper_parts_do_not_import_the_extensions_or_the_report():
+#: The paper's parts: its selectors (with the others, by the registry), its two studies.
+PAPER_PARTS = ("primsel.selection", "primsel.synthetic", "primsel.motion")
+#: The studies beyond the paper, one package each.
+STUDIES = ("primsel.online", "primsel.scaling", "primsel.difficulty", "primsel.sweeps")
+REPORT = ("primsel.report",)
+
+
+def _within(module: str, packages: tuple[str, ...]) -> bool:
+    return any(module == p or module.startswith(p + ".") for p in packages)
+
+
+def _imports_into(sources: tuple[str, ...], targets: tuple[str, ...]) -> list[str]:
+    return [
+        f"{m} imports {sorted(up)}"
+        for m in codebase.all_modules()
+        if _within(m, sources)
+        and (up := {d for d in codebase.direct_imports(m) if _within(d, targets)})
+    ]
+
+
+def test_the_paper_parts_do_not_import_the_studies_or_the_report():
     """Imports run one way: selection, synthetic and motion never reach up."""
-    for module in codebase.all_modules():
-        if module.startswith(("primsel.selection", "primsel.synthetic", "primsel.motion")):
-            up = {
-                m
-                for m in codebase.direct_imports(module)
-                if m.startswith(("primsel.extensions", "primsel.report", "primsel.sweeps"))
-            }
-            assert not up, f"{module} imports {sorted(up)}"
+    assert _imports_into(PAPER_PARTS, STUDIES + REPORT) == []
+
+
+def test_motion_does_not_import_selection():
+    """The collision-count selectors read motion geometry; motion never reads a selector."""
+    assert _imports_into(("primsel.motion",), ("primsel.selection",)) == []
+
+
+def test_the_studies_do_not_import_the_report():
+    """A study computes; its Markdown and figures are rendered from its files."""
+    assert _imports_into(STUDIES, REPORT) == []
+
+
+def test_the_layering_check_sees_an_upward_import(tmp_path, monkeypatch):
+    """An independent check of the layering helper on a package that breaks every rule."""
+    pkg = tmp_path / "primsel"
+    for sub in ("motion", "selection", "online", "report"):
+        (pkg / sub).mkdir(parents=True)
+        (pkg / sub / "__init__.py").write_text("")
+    (pkg / "__init__.py").write_text("")
+    (pkg / "motion" / "a.py").write_text("from primsel.selection import b\n")
+    (pkg / "selection" / "b.py").write_text("def f():\n    import primsel.online.c\n")
+    (pkg / "online" / "c.py").write_text("from primsel.report import d\n")
+    (pkg / "report" / "d.py").write_text("")
+    monkeypatch.setattr(codebase, "PACKAGE_DIR", pkg)
+    codebase.direct_imports.cache_clear()
+    try:
+        assert _imports_into(PAPER_PARTS, STUDIES + REPORT) == [
+            "primsel.selection.b imports ['primsel.online.c']"
+        ]
+        assert _imports_into(("primsel.motion",), ("primsel.selection",)) == [
+            "primsel.motion.a imports ['primsel.selection.b']"
+        ]
+        assert _imports_into(STUDIES, REPORT) == ["primsel.online.c imports ['primsel.report.d']"]
+    finally:
+        codebase.direct_imports.cache_clear()
 
 
 @pytest.mark.parametrize("path", sorted((REPO / "workflow" / "scripts").glob("*.py")), ids=str)

@@ -249,7 +249,7 @@ def _check_equal_length_planners(planners: list) -> None:
 
 def _check_main_study_level(name: str, level: dict, motion: dict) -> None:
     """A ``main_study`` level must be the main study's domain and take its pools."""
-    from primsel.extensions.difficulty import level_motion, same_domain
+    from primsel.difficulty.levels import level_motion, same_domain
 
     if "library_candidates" in level:
         raise ConfigError(
@@ -355,7 +355,7 @@ def check_motion_sweeps(sweeps: dict, motion: dict, synthetic_sweeps: dict) -> N
     """
     # imported here: the sweep's own module owns the tuple, and the validator stays out of
     # the pipeline's imports (a job's code inputs)
-    from primsel.extensions.adaptation_sweep import INTEGER_PARAMS
+    from primsel.sweeps.adaptation import INTEGER_PARAMS
 
     pools = motion["pools"]
     for name, sweep in sweeps.items():

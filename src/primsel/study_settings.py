@@ -48,9 +48,9 @@ import hashlib
 import json
 from collections.abc import Mapping
 
-from primsel.extensions.adaptation_sweep import motion_cell_setup
-from primsel.extensions.difficulty import is_main_study, level_motion
+from primsel.difficulty.levels import is_main_study, level_motion
 from primsel.motion.domain import domain_config, make_domain
+from primsel.sweeps.adaptation import motion_cell_setup
 
 #: The stages of a setting, in pipeline order.
 STAGES = ("problems", "plan", "library", "costs", "data")

@@ -126,10 +126,10 @@ ARM_INTERNALS = (
     [
         "primsel.motion.study",
         "primsel.motion.costs",
-        "primsel.extensions.online.pipeline",
-        "primsel.extensions.online.study",
-        "primsel.extensions.online.stats",
-        "primsel.extensions.adaptation_sweep",
+        "primsel.online.pipeline",
+        "primsel.online.study",
+        "primsel.online.stats",
+        "primsel.sweeps.adaptation",
     ],
 )
 def test_the_pipelines_reach_the_robot_through_the_seam_only(module):

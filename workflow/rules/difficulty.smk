@@ -31,8 +31,8 @@ rule difficulty_table:
         ),
         roles=expand(f"{DIFF_DIR}/online_roles.json", level=DIFF_LEVELS, seed=DIFF_SEED),
         code=pkg(
-            "extensions.difficulty",
-            "extensions.difficulty_online",
+            "difficulty.levels",
+            "difficulty.online",
             "report.difficulty",
             "report.plots",
         ),
@@ -82,9 +82,9 @@ rule difficulty_online:
         code=learner_code(
             *FITTED,
             extra=(
-                "extensions.difficulty",
-                "extensions.difficulty_online",
-                "extensions.online.study",
+                "difficulty.levels",
+                "difficulty.online",
+                "online.study",
                 "selection.collision_count",
                 *MOTION_CODE,
             ),

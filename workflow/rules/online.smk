@@ -29,7 +29,7 @@ ONLINE_MODEL = {
 }
 # the package code a job runs: the run loop, the selector registry, and a learner or a
 # collision-count baseline its own module (the registry imports a baseline's by name)
-ONLINE_LOOP = (*MOTION_CODE, "extensions.online.study", "selection.registry")
+ONLINE_LOOP = (*MOTION_CODE, "online.study", "selection.registry")
 ONLINE_BASELINE_MODULE = {
     m: (selector_entry(m).module.removeprefix("primsel."),)
     for m, kind in ONLINE_KIND.items()
@@ -91,7 +91,7 @@ rule motion_online_run:
 rule motion_online_table:
     input:
         runs=expand(ONLINE_RUN, method=ONLINE_METHODS),
-        code=pkg("extensions.online.stats"),
+        code=pkg("online.stats"),
     output:
         csv="results/tables/online.csv",
         summary="results/tables/online_summary.csv",

@@ -19,7 +19,7 @@ rule scaling_table:
             for s in SCALE_SETTINGS
             for m in FITTED
         ],
-        code=learner_code(*FITTED, extra=("extensions.scaling", *MOTION_CODE)),
+        code=learner_code(*FITTED, extra=("scaling.selection_time", *MOTION_CODE)),
     output:
         csv=f"{SCALE_DIR}/table.csv",
         timing=f"{SCALE_DIR}/selection_time.csv",
@@ -48,7 +48,7 @@ rule scaling_report:
         csv=f"{SCALE_DIR}/table.csv",
         timing=f"{SCALE_DIR}/selection_time.csv",
         adapt_timing=setting_file(FIRST, "data", "costs_timing.json"),
-        code=pkg("report.extensions", "report.plots"),
+        code=pkg("report.scaling", "report.plots"),
     output:
         md=f"{SCALE_DIR}/scaling_summary.md",
         png=report(

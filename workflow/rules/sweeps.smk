@@ -33,7 +33,7 @@ rule sweep_table:
             sweep=wc.sweep,
             cell=list(SWEEP_CELLS[wc.sweep]),
         ),
-        code=pkg("sweeps", "report.extensions", "report.tables", "report.plots"),
+        code=pkg("sweeps.cells", "report.sweeps", "report.tables", "report.plots"),
     output:
         csv="results/sweeps/{sweep}/table.csv",
         md="results/sweeps/{sweep}/table.md",

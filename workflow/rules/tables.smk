@@ -166,7 +166,7 @@ rule motion_baselines_report:
     input:
         csv="results/tables/table3_baselines.csv",
         timing="results/tables/table3_baselines_timing.json",
-        code=pkg("report.extensions"),
+        code=pkg("report.baselines"),
     output:
         md="results/tables/table3_baselines.md",
     log:
@@ -211,7 +211,7 @@ rule motion_topk_report:
     input:
         timing="results/tables/topk_timing.csv",
         selection="results/tables/table3_baselines_timing.json",
-        code=pkg("report.extensions", "report.plots"),
+        code=pkg("report.topk", "report.plots"),
     output:
         md="results/tables/topk.md",
         png=report(

@@ -2,16 +2,16 @@
 
 import pandas as pd
 
-from primsel.extensions.difficulty import planner_rows, planner_summary
-from primsel.extensions.difficulty_online import (
+from primsel.difficulty.levels import planner_rows, planner_summary
+from primsel.difficulty.online import (
     best_selectors,
     method_rows,
     run_level,
     speedup_rows,
 )
-from primsel.extensions.online.study import study_inputs
 from primsel.io import load_npz, save_npz, write_csv, write_json
 from primsel.motion.domain import make_domain
+from primsel.online.study import study_inputs
 from primsel.runtime import limit_threads, setup_logging
 from primsel.selection import load_learner
 from primsel.selection.registry import make_selector

@@ -2,8 +2,8 @@
 
 import pandas as pd
 
-from primsel.extensions.difficulty import level_rows, planner_level_row
-from primsel.extensions.difficulty_online import crossovers
+from primsel.difficulty.levels import level_rows, planner_level_row
+from primsel.difficulty.online import crossovers
 from primsel.io import read_json, write_csv, write_text
 from primsel.report.difficulty import difficulty_markdown
 from primsel.report.plots import plot_difficulty

@@ -3,7 +3,7 @@
 import pandas as pd
 
 from primsel.io import read_json, write_text
-from primsel.report.extensions import baselines_markdown
+from primsel.report.baselines import baselines_markdown
 from primsel.runtime import setup_logging
 
 log = setup_logging(snakemake.log[0])

@@ -6,9 +6,9 @@ plan_time_s (``run_online``).  ``prmstar`` / ``rrtconnect``: plan every problem 
 per-problem arrays; the times are wall clock, so the file is not byte-reproducible.
 """
 
-from primsel.extensions.online.study import run_method
 from primsel.io import load_npz, save_npz
 from primsel.motion.domain import make_domain
+from primsel.online.study import run_method
 from primsel.runtime import limit_threads, setup_logging
 from primsel.selection import load_learner
 from primsel.selection.registry import make_selector

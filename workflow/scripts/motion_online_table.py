@@ -6,8 +6,8 @@ Both hold wall times (a measurement), so neither is byte-reproducible.
 
 import pandas as pd
 
-from primsel.extensions.online.stats import online_rows, online_summary
 from primsel.io import load_npz, write_csv
+from primsel.online.stats import online_rows, online_summary
 from primsel.runtime import limit_threads, setup_logging
 
 log = setup_logging(snakemake.log[0])

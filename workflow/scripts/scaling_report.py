@@ -3,8 +3,8 @@
 import pandas as pd
 
 from primsel.io import read_json, write_text
-from primsel.report.extensions import scaling_markdown
 from primsel.report.plots import plot_library_scaling
+from primsel.report.scaling import scaling_markdown
 from primsel.runtime import setup_logging
 
 log = setup_logging(snakemake.log[0])

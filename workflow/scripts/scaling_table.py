@@ -2,10 +2,10 @@
 
 import pandas as pd
 
-from primsel.extensions.scaling import size_rows
 from primsel.io import load_npz, read_json, write_csv
 from primsel.motion.domain import make_domain
 from primsel.runtime import limit_threads, setup_logging
+from primsel.scaling.selection_time import size_rows
 from primsel.selection import load_learner
 from primsel.selection.registry import make_selector
 

@@ -4,7 +4,7 @@ import pandas as pd
 
 from primsel.io import load_npz, write_csv
 from primsel.runtime import limit_threads, setup_logging
-from primsel.sweeps import cell_setup, evaluate_cell, synthetic_datasets
+from primsel.sweeps.cells import cell_setup, evaluate_cell, synthetic_datasets
 
 log = setup_logging(snakemake.log[0])
 limit_threads(snakemake.threads)

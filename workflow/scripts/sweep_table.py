@@ -3,10 +3,10 @@
 import pandas as pd
 
 from primsel.io import write_csv, write_text
-from primsel.report.extensions import sweep_markdown
 from primsel.report.plots import plot_sweep
+from primsel.report.sweeps import sweep_markdown
 from primsel.runtime import limit_threads, setup_logging
-from primsel.sweeps import sweep_table
+from primsel.sweeps.cells import sweep_table
 
 log = setup_logging(snakemake.log[0])
 limit_threads(snakemake.threads)

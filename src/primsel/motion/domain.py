@@ -2,7 +2,7 @@
 
 The study pipeline (problems -> plan -> library -> costs -> ``data.npz``, in
 :mod:`primsel.motion.study` and :mod:`primsel.motion.planning`) and the online pipeline
-(:mod:`primsel.extensions.online`) talk to a :class:`MotionDomain` only: it samples keyed
+(:mod:`primsel.online`) talk to a :class:`MotionDomain` only: it samples keyed
 problems, computes their feature vectors, plans with OMPL through the domain's state space
 and checkers, verifies paths, adapts primitives (failure rates of (problem, primitive)
 pairs; one trial), packs problems and paths for ``.npz`` files and supplies what Figure 2
@@ -22,10 +22,10 @@ it has to sample problems or compute features. The implementations do not import
 module: they satisfy the protocol structurally, so the registry can import them.
 
 Beyond the protocol, the planar-arm domain carries the paper's compiled arm (its ``arm``,
-returned by :func:`primsel.motion.planar_arm.arm_of`). The arm-only extensions need it: the
+returned by :func:`primsel.motion.planar_arm.arm_of`). The arm-only parts need it: the
 collision-count selectors (Lightning, the full scan) and the adaptation diagnostics.
 :data:`ARM_DOMAINS` names the domains that have it, so the workflow can leave those
-extensions out for the others without building a domain.
+parts out for the others without building a domain.
 """
 
 from __future__ import annotations
@@ -43,7 +43,7 @@ DEFAULT_DOMAIN = "planar_arm"
 #: Registered domains: name -> the config section (under ``motion``) of its parameters.
 DOMAIN_SECTIONS = {"planar_arm": "arm", "point_disc": "point_disc"}
 
-#: Domains whose robot is the paper's compiled arm (the arm-only extensions need one).
+#: Domains whose robot is the paper's compiled arm (the arm-only parts need one).
 ARM_DOMAINS = ("planar_arm",)
 
 #: The ``motion.adapt`` keys each domain's :meth:`MotionDomain.adapt_params` reads; a

@@ -9,7 +9,7 @@ distribution, optional ``clutter``, and feature grid).
 The paper's arm has 4 links; the domain plans, verifies, samples, computes features and
 adapts (``failure_rates``, ``adapt_once``: the trial loop on the arm's robot,
 :mod:`primsel.motion.adaptation.arm_robot`) for an arm of any n >= 2 links, and :func:`arm_of`
-hands the arm of any n to the arm-only extensions (the collision-count selectors, the
+hands the arm of any n to the arm-only parts (the collision-count selectors, the
 adaptation diagnostics); it refuses every other domain.
 """
 
@@ -375,7 +375,7 @@ class PlanarArmDomain(LoopAdaptation, DiscProblemDomain):
 def arm_of(robot, needed_by: str) -> Arm:
     """The compiled arm of an :class:`Arm` or of the planar-arm domain.
 
-    The capability check of the arm-only extensions (the collision-count selectors, the
+    The capability check of the arm-only parts (the collision-count selectors, the
     adaptation diagnostics): every other domain is refused with a message naming
     ``motion.domain``.
 

@@ -1,8 +1,8 @@
 """Markdown and figure of the measured online pipeline (not from the paper).
 
 Rendered from the online data files: the per-method summary rows of
-:func:`primsel.extensions.online.stats.online_summary` (``online_summary.csv``) and the
-per-problem runs of :mod:`primsel.extensions.online.pipeline` (``{method}_online.npz``).
+:func:`primsel.online.stats.online_summary` (``online_summary.csv``) and the
+per-problem runs of :mod:`primsel.online.pipeline` (``{method}_online.npz``).
 """
 
 from __future__ import annotations
@@ -83,7 +83,7 @@ def online_markdown(
     Parameters
     ----------
     summary : list of dict
-        The rows of :func:`primsel.extensions.online.stats.online_summary` (as read back
+        The rows of :func:`primsel.online.stats.online_summary` (as read back
         from ``online_summary.csv``).
     n_primitives : int
         The library size.
@@ -257,8 +257,8 @@ def outcomes(run: dict) -> np.ndarray:
     Parameters
     ----------
     run : dict of (n,) arrays
-        A run of :func:`~primsel.extensions.online.pipeline.run_online` or
-        :func:`~primsel.extensions.online.pipeline.run_planner_baseline`.
+        A run of :func:`~primsel.online.pipeline.run_online` or
+        :func:`~primsel.online.pipeline.run_planner_baseline`.
 
     Returns
     -------

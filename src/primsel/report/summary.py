@@ -17,8 +17,8 @@ from primsel.report.conclusions import (
     scaling_conclusions,
     synthetic_conclusions,
 )
-from primsel.report.extensions import sweep_ordering_markdown
 from primsel.report.motion_run import costs_statement, library_statement
+from primsel.report.sweeps import sweep_ordering_markdown
 from primsel.report.tables import (
     DATASET_LABELS,
     PLANNER_LABELS,
@@ -69,7 +69,7 @@ class Sweep:
     table : pandas.DataFrame
         ``sweeps/<name>/table.csv`` (``param``, ``learner``, ``value``, ``test_loss_mean``,
         ``test_loss_std``, ``n_seeds``, and the interval columns of
-        :func:`primsel.sweeps.sweep_table`).
+        :func:`primsel.sweeps.cells.sweep_table`).
     on : str
         What the sweep runs on (a dataset name or a description of the motion problems).
     """

@@ -4,7 +4,7 @@ The paper's five-fold speedup (V.B) is the formula T = (1 - f) t_adapt + f t_pla
 t_plan with nominal times (0.1 s, 1 s). PRM* always spends its whole second, so that ratio is
 about 1 / f by construction: it compares a pipeline that stops at its first path with a
 planner that never stops early. Three comparisons that do not, from per-problem records of
-the same problems (dicts of (n,) arrays as :mod:`primsel.extensions.online` returns them):
+the same problems (dicts of (n,) arrays as :mod:`primsel.online` returns them):
 
 (a) **First solution against first solution**: the pipeline with an RRTConnect fallback
     (``run_online(..., fallback="rrtconnect")``) against RRTConnect alone

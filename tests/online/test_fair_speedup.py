@@ -8,7 +8,12 @@ import math
 import numpy as np
 import pytest
 
-from primsel.extensions.fair_speedup import (
+from primsel.motion.adaptation import AdaptParams
+from primsel.motion.certify import path_is_certified
+from primsel.motion.planning import path_length
+from primsel.motion.problems import Problem
+from primsel.online import run_online
+from primsel.online.fair_speedup import (
     COLUMNS,
     equal_length_rows,
     first_solution_rows,
@@ -16,12 +21,7 @@ from primsel.extensions.fair_speedup import (
     paired_bootstrap,
     ratio_of_means,
 )
-from primsel.extensions.online import run_online
-from primsel.extensions.online.planners import run_cost_threshold
-from primsel.motion.adaptation import AdaptParams
-from primsel.motion.certify import path_is_certified
-from primsel.motion.planning import path_length
-from primsel.motion.problems import Problem
+from primsel.online.planners import run_cost_threshold
 
 # --------------------------------------------------------------------------- the pipeline
 
@@ -31,7 +31,7 @@ def case(arm):
     """Library: the straight sweep and a sweep with the elbow raised midway. Problems: 0 a
     disc far below (both paths free; the bent one shortcuts to the straight one); 1 a large
     disc on the upper sweep that the straight path does not adapt around within 25 rounds
-    (the hand case of tests/extensions/test_online.py) but a planner solves."""
+    (the hand case of tests/online/test_online.py) but a planner solves."""
     straight = np.stack([arm.start_q, arm.goal_q])
     mid = 0.5 * (arm.start_q + arm.goal_q) + np.array([0.0, 0.3, -0.3, 0.0])
     bent = np.stack([arm.start_q, mid, arm.goal_q])

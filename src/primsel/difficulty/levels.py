@@ -1,4 +1,4 @@
-"""The difficulty study (not from the paper): planners per level, and one combined table.
+"""The difficulty study's levels: a level's settings, its planners, one combined table.
 
 A level is a planar arm of n links among its own obstacle distribution (config
 ``difficulty.levels``); the motion study's pipeline runs on it unchanged (problems,
@@ -6,7 +6,7 @@ library, costs, learners, the Table III baselines). This module adds what a leve
 beyond that and combines the levels:
 
 * :func:`planner_rows`: the from-scratch planners of the level's online stage
-  (:mod:`primsel.extensions.difficulty_online`), RRTConnect to its first solution (capped)
+  (:mod:`primsel.difficulty.online`), RRTConnect to its first solution (capped)
   and PRM* for the paper's 1 s, per problem;
 * :func:`planner_summary`: RRTConnect's time-to-first-solution distribution (mean,
   median, 90th percentile, solved), PRM*'s solve rate;
@@ -42,7 +42,7 @@ def planner_rows(rrtconnect: Mapping, prmstar: Mapping) -> list[dict]:
     Parameters
     ----------
     rrtconnect, prmstar : mapping of (n,) arrays
-        :func:`~primsel.extensions.online.planners.run_planner_baseline` of RRTConnect
+        :func:`~primsel.online.planners.run_planner_baseline` of RRTConnect
         (capped) and of PRM* on the same problems (``problem_id``, ``total_s``,
         ``success``).
 

@@ -2,9 +2,9 @@
 bootstrap intervals of the speedups (data in, rows out; the Markdown is in
 :mod:`primsel.report.online`).
 
-A run is the dict of arrays of :func:`~primsel.extensions.online.pipeline.run_online` (a
+A run is the dict of arrays of :func:`~primsel.online.pipeline.run_online` (a
 select-adapt-fallback pipeline) or of
-:func:`~primsel.extensions.online.pipeline.run_planner_baseline` (a planner from scratch);
+:func:`~primsel.online.pipeline.run_planner_baseline` (a planner from scratch);
 ``runs`` maps a method name to its run, every run on the same problems in the same order.
 """
 

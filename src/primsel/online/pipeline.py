@@ -19,7 +19,7 @@ Readings and choices:
   problems and paths are the domain's, adapted by ``domain.adapt_once`` and planned by
   :func:`~primsel.motion.planning.plan` in the domain. The collision-count selectors count
   collisions of the planar arm and refuse other domains.
-* Planners (:mod:`primsel.extensions.online.planners`, which also holds the from-scratch
+* Planners (:mod:`primsel.online.planners`, which also holds the from-scratch
   baselines; :func:`run_planner_baseline` and :func:`plan_seed` are re-exported here): the
   fallback is :func:`primsel.motion.planning.plan` with ``planner="prmstar"`` (for
   ``plan_time_s``, or to a fixed roadmap size; the default) or ``planner="rrtconnect"``
@@ -48,7 +48,9 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from primsel.extensions.online.planners import (
+from primsel.motion.domain import MotionDomain, as_domain
+from primsel.motion.planning import PLANNERS, path_length, simplify_path
+from primsel.online.planners import (
     check_planner,
     check_problems,
     plan_seed,
@@ -56,8 +58,6 @@ from primsel.extensions.online.planners import (
     run_planner_baseline,
     warm_planner,
 )
-from primsel.motion.domain import MotionDomain, as_domain
-from primsel.motion.planning import PLANNERS, path_length, simplify_path
 from primsel.selection.simple import RandomSelector
 
 # --------------------------------------------------------------------------- selection

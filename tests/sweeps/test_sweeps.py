@@ -7,8 +7,8 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from primsel.report.extensions import sweep_markdown
-from primsel.sweeps import evaluate_cell, sweep_table
+from primsel.report.sweeps import sweep_markdown
+from primsel.sweeps.cells import evaluate_cell, sweep_table
 
 INTERVALS = {"level": 0.9, "n_resamples": 500, "seed": 0}
 

@@ -21,26 +21,29 @@ planners  the planners: the fallback, :func:`run_planner_baseline` for planning 
           problems from scratch, :func:`run_cost_threshold` for PRM* run to a path length
 stats     the summary statistics of the runs, with paired bootstrap intervals
 study     one method on a motion study's data (:func:`run_method`, a workflow job)
+fair_speedup  speedups that do not hold by construction: first solution against first
+          solution, equal path length, the paper's formula; with intervals (the
+          difficulty study's comparison uses them)
 
 The Markdown and the figure of the results are in :mod:`primsel.report.online`.
 """
 
-from primsel.extensions.online.pipeline import (
+from primsel.online.pipeline import (
     PLANNERS,
     make_select_fn,
     plan_seed,
     run_online,
     run_planner_baseline,
 )
-from primsel.extensions.online.planners import run_cost_threshold
-from primsel.extensions.online.stats import (
+from primsel.online.planners import run_cost_threshold
+from primsel.online.stats import (
     SUMMARY_SETS,
     online_rows,
     online_summary,
     speedup_interval,
     summarize,
 )
-from primsel.extensions.online.study import run_method, study_inputs
+from primsel.online.study import run_method, study_inputs
 
 __all__ = [
     "PLANNERS",
@@ -51,7 +54,6 @@ __all__ = [
     "plan_seed",
     "run_cost_threshold",
     "run_method",
-    "run_cost_threshold",
     "run_online",
     "run_planner_baseline",
     "speedup_interval",

@@ -14,7 +14,7 @@ drawn in the job for every seed of the study. Sweepable:
   (others ignore it and serve as reference lines).
 
 Motion study (``motion_sweeps:``; not from the paper): a cell's ``data.npz`` is computed by
-its own job (:mod:`primsel.extensions.adaptation_sweep`: the adaptation costs at one value
+its own job (:mod:`primsel.sweeps.adaptation`: the adaptation costs at one value
 of an adaptation setting), then evaluated here like a synthetic cell. The library size is a
 sweep of the motion study too: its cells are prefixes of one planned pool
 (``motion.scaling``), built by the study's own data and fit rules.

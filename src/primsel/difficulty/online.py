@@ -6,7 +6,7 @@ solution): the best learned metric of the level (the paper's learners less rando
 Euclidean, by test loss), the best cost predictor, and the full scan. Beside them the
 planners from scratch on the same problems: RRTConnect, PRM* for 1 s, and PRM* run until it
 has a path as short as the best learned metric's pipeline (PRM* fallback) delivered
-(:func:`primsel.extensions.online.planners.run_cost_threshold`).
+(:func:`primsel.online.planners.run_cost_threshold`).
 
 The selectors are chosen by the level's test loss and measured on its first test problems,
 a subset of the problems they were chosen on: the choice favours them slightly, which
@@ -14,7 +14,7 @@ works against the question the study asks (whether a learned choice beats planni
 
 :func:`method_rows` gives each method's success rate and time per problem with a paired
 bootstrap interval of the mean; :func:`speedup_rows` the fair speedups of
-:mod:`primsel.extensions.fair_speedup` and each pipeline against the full scan's;
+:mod:`primsel.online.fair_speedup` and each pipeline against the full scan's;
 :func:`crossovers` per level whether learned selection beats RRTConnect and the full scan.
 """
 
@@ -26,15 +26,15 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from primsel.extensions.fair_speedup import (
+from primsel.online.fair_speedup import (
     equal_length_rows,
     first_solution_rows,
     formula_rows,
     paired_bootstrap,
     ratio_of_means,
 )
-from primsel.extensions.online.pipeline import run_online
-from primsel.extensions.online.planners import run_cost_threshold, run_planner_baseline
+from primsel.online.pipeline import run_online
+from primsel.online.planners import run_cost_threshold, run_planner_baseline
 from primsel.selection.registry import COST_PREDICTORS
 
 #: Paper learners that learn nothing: not candidates for "the best learned metric".
@@ -279,7 +279,7 @@ def speedup_rows(
     Returns
     -------
     list of dict
-        :mod:`primsel.extensions.fair_speedup`'s rows with ``level``: (a) every pipeline
+        :mod:`primsel.online.fair_speedup`'s rows with ``level``: (a) every pipeline
         with the RRTConnect fallback against RRTConnect; (b) the best learned metric's
         pipeline (PRM* fallback) against PRM* to its path length; (c) the paper's formula
         for that pipeline; and ``comparison`` = ``"vs_fullscan"``: every pipeline against

@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from primsel.extensions.difficulty import (
+from primsel.difficulty.levels import (
     is_main_study,
     level_motion,
     level_rows,

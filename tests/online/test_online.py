@@ -6,7 +6,14 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from primsel.extensions.online import (
+from primsel.io import write_csv
+from primsel.motion.adaptation import AdaptParams
+from primsel.motion.certify import path_is_certified
+from primsel.motion.collision import densify, path_is_free
+from primsel.motion.planning import plan
+from primsel.motion.point_robot import PointDiscDomain
+from primsel.motion.problems import Problem, features
+from primsel.online import (
     make_select_fn,
     online_rows,
     online_summary,
@@ -16,13 +23,6 @@ from primsel.extensions.online import (
     study_inputs,
     summarize,
 )
-from primsel.io import write_csv
-from primsel.motion.adaptation import AdaptParams
-from primsel.motion.certify import path_is_certified
-from primsel.motion.collision import densify, path_is_free
-from primsel.motion.planning import plan
-from primsel.motion.point_robot import PointDiscDomain
-from primsel.motion.problems import Problem, features
 from primsel.report.online import online_markdown, outcomes, plot_online_times
 from primsel.selection import EuclideanSelector
 from primsel.selection.collision_count import FullScanSelector, LightningSelector

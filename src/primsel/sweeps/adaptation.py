@@ -6,7 +6,8 @@ test problems (the costs are the expensive part). :mod:`primsel.study_settings` 
 it like every motion setting, so a cell shares the study's problems and library, and the
 cell at the study's own value shares the study's costs (pairs and trials are keyed by
 problem, primitive and trial, so the first problems' costs are the same wherever they are
-computed); :func:`primsel.sweeps.evaluate_cell` then fits and evaluates the sweep's learners.
+computed); :func:`primsel.sweeps.cells.evaluate_cell` then fits and evaluates the sweep's
+learners.
 
 Sweepable: the adaptation settings ``max_rounds`` (the budget), ``sigma_deg``, ``taper``,
 ``merge_gap``, ``length_cap``; ``n_trials`` (trials per pair); ``edges_per_problem`` (|D|).

@@ -6,11 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from primsel.extensions.adaptation_sweep import motion_cell_setup
 from primsel.motion.costs import assemble_first, cost_pairs, cost_shard, first_problems
 from primsel.motion.domain import as_domain
 from primsel.motion.problems import pack_paths, pack_problems
 from primsel.motion.study import pool_problems
+from primsel.sweeps.adaptation import motion_cell_setup
 
 ADAPT = {
     "resolution": 0.05,

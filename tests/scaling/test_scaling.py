@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from primsel.extensions.scaling import (
+from primsel.scaling.selection_time import (
     crossover_size,
     linear_time_model,
     size_reaching,

@@ -8,9 +8,9 @@ from collections.abc import Callable
 
 import numpy as np
 
-from primsel.extensions.online.pipeline import run_online, run_planner_baseline
 from primsel.motion.domain import MotionDomain, as_domain
 from primsel.motion.planning import DEFAULT_RESOLUTION
+from primsel.online.pipeline import run_online, run_planner_baseline
 
 log = logging.getLogger(__name__)
 
@@ -89,9 +89,9 @@ def run_method(
         ``selector`` is None.
     selector : selector, optional
         A learner or a collision-count selector (planar_arm only): run select -> adapt
-        once -> PRM* fallback (:func:`~primsel.extensions.online.pipeline.run_online`).
+        once -> PRM* fallback (:func:`~primsel.online.pipeline.run_online`).
         None: plan every problem from scratch with planner ``method``
-        (:func:`~primsel.extensions.online.pipeline.run_planner_baseline`).
+        (:func:`~primsel.online.pipeline.run_planner_baseline`).
     n_problems : int
         How many test problems (fewer if the data has fewer; a warning is logged).
     domain : MotionDomain or Arm

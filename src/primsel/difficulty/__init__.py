@@ -1,0 +1,16 @@
+"""The difficulty study (not in the paper): the motion study at levels of difficulty.
+
+A level is a planar arm of n links among its own obstacle distribution (config
+``difficulty.levels``); the motion study's pipeline runs on it unchanged, and this package
+adds what a level needs beyond that (docs/difficulty.md).
+
+Modules
+-------
+levels  a level's ``motion`` section, the planners from scratch per level, the rows of the
+        combined tables
+online  the online comparison per level: the pipelines of the best selectors and the
+        planners on the same problems, fair speedups, crossovers (built on
+        :mod:`primsel.online`)
+
+The Markdown is in :mod:`primsel.report.difficulty`.
+"""
