@@ -40,8 +40,8 @@ from primsel.motion.adaptation.driver import pack_pairs
 from primsel.motion.adaptation.packing import TrialOutcomes, Trials, TrialSettings
 from primsel.motion.adaptation.reference import failure_rates_reference
 from primsel.motion.arm import DEFAULT_ARM, Arm
+from primsel.motion.planar_arm import ProblemSampler
 from primsel.motion.planning import plan
-from primsel.motion.problems import ProblemSampler
 from primsel.motion.rng import seed_key
 
 #: The last revision before the one trial loop (the 4-link and n-link kernels apart).

@@ -31,7 +31,7 @@ from threadpoolctl import threadpool_limits
 
 from primsel.motion.arm import DEFAULT_ARM
 from primsel.motion.collision import densify
-from primsel.motion.problems import ProblemSampler
+from primsel.motion.planar_arm import ProblemSampler
 from primsel.selection import EuclideanSelector
 from primsel.selection.collision_count import FullScanSelector, LightningSelector
 from primsel.selection.evaluation import adaptation_loss

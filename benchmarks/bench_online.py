@@ -37,8 +37,10 @@ from threadpoolctl import threadpool_limits
 
 from primsel.motion.adaptation import DEFAULT_PARAMS, failure_rates
 from primsel.motion.arm import DEFAULT_ARM
+from primsel.motion.features import features
+from primsel.motion.planar_arm import ProblemSampler
 from primsel.motion.planning import plan
-from primsel.motion.problems import ProblemSampler, features, unpack_paths, unpack_problems
+from primsel.motion.problem_files import unpack_paths, unpack_problems
 from primsel.online.pipeline import run_online, run_planner_baseline
 from primsel.online.stats import summarize
 from primsel.seeding import rng

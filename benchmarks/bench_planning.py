@@ -22,8 +22,8 @@ import numpy as np
 from primsel.motion.arm import DEFAULT_ARM, Arm
 from primsel.motion.certify import motion_certified, path_is_certified
 from primsel.motion.collision import motion_collides, obstacle_tables, path_is_free
+from primsel.motion.planar_arm import ProblemSampler
 from primsel.motion.planning import DEFAULT_RESOLUTION, plan
-from primsel.motion.problems import ProblemSampler
 
 
 @dataclass(frozen=True)

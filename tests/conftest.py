@@ -4,8 +4,9 @@ import numpy as np
 import pytest
 
 from primsel.motion.arm import Arm
+from primsel.motion.planar_arm import ProblemSampler
 from primsel.motion.planning import plan
-from primsel.motion.problems import Problem, ProblemSampler
+from primsel.motion.problems import Problem
 from primsel.synthetic.datasets import SyntheticSpec, make_synthetic
 
 

@@ -21,8 +21,9 @@ from primsel.motion.certify import (
     path_is_certified,
 )
 from primsel.motion.collision import motion_collides, obstacle_tables, path_is_free
+from primsel.motion.planar_arm import ProblemSampler
 from primsel.motion.planning import plan
-from primsel.motion.problems import Problem, ProblemSampler
+from primsel.motion.problems import Problem
 
 POINTS_PER_LINK = 200
 ORACLE_STEPS = 2000

@@ -15,9 +15,9 @@ from primsel.motion.domain import (
     domain_config,
     make_domain,
 )
-from primsel.motion.planar_arm import PlanarArmDomain, arm_of
+from primsel.motion.features import feature_grid, features
+from primsel.motion.planar_arm import PlanarArmDomain, ProblemSampler, arm_of
 from primsel.motion.planning import plan
-from primsel.motion.problems import ProblemSampler, feature_grid, features
 from primsel.motion.study import pool_problems, sample_pools
 
 ARM = {"link_lengths": [0.3, 0.25, 0.25, 0.2], "start": [0.5, -0.5, 0, 0], "goal": [2, 1, 0, 0]}
@@ -114,6 +114,9 @@ ARM_INTERNALS = (
     "primsel.motion.geometry",
     "primsel.motion.collision",
     "primsel.motion.problems",
+    "primsel.motion.features",
+    "primsel.motion.problem_files",
+    "primsel.motion.disc_domain",
     "primsel.motion.adaptation",
     "primsel.motion.planar_arm",
     "primsel.motion.point_robot",

@@ -31,10 +31,17 @@ from primsel.motion.collision import (
     path_collision_mask,
     path_is_free,
 )
+from primsel.motion.features import feature_grid
 from primsel.motion.geometry import link_collisions
-from primsel.motion.planar_arm import PlanarArmDomain, arm_of, make_arm, make_sampler
+from primsel.motion.planar_arm import (
+    PlanarArmDomain,
+    ProblemSampler,
+    arm_of,
+    make_arm,
+    make_sampler,
+)
 from primsel.motion.planning import plan
-from primsel.motion.problems import Problem, ProblemSampler, feature_grid
+from primsel.motion.problems import Problem
 from primsel.seeding import rng as keyed_rng
 
 REPO = Path(__file__).resolve().parents[2]

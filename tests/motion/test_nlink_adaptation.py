@@ -39,8 +39,8 @@ from primsel.motion.collision import (
     path_is_free,
 )
 from primsel.motion.geometry import joint_positions
-from primsel.motion.planar_arm import PlanarArmDomain, arm_of
-from primsel.motion.problems import Problem, ProblemSampler
+from primsel.motion.planar_arm import PlanarArmDomain, ProblemSampler, arm_of
+from primsel.motion.problems import Problem
 from primsel.motion.rng import normal_pair_np, seed_key, trial_key
 from primsel.selection.collision_count import (
     FullScanSelector,

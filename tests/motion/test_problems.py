@@ -1,17 +1,11 @@
 import numpy as np
 import pytest
 
+from primsel.motion.features import feature_grid, features
 from primsel.motion.geometry import link_collisions
-from primsel.motion.problems import (
-    Problem,
-    ProblemSampler,
-    feature_grid,
-    features,
-    pack_paths,
-    pack_problems,
-    unpack_paths,
-    unpack_problems,
-)
+from primsel.motion.planar_arm import ProblemSampler
+from primsel.motion.problem_files import pack_paths, pack_problems, unpack_paths, unpack_problems
+from primsel.motion.problems import Problem
 
 
 def test_features_of_known_layout():

@@ -7,8 +7,11 @@ import pytest
 
 from primsel.motion.adaptation import AdaptParams
 from primsel.motion.costs import assemble_data, cost_pairs, cost_shard
+from primsel.motion.features import features
+from primsel.motion.planar_arm import ProblemSampler
 from primsel.motion.planning import path_length
-from primsel.motion.problems import Problem, ProblemSampler, features, pack_paths, pack_problems
+from primsel.motion.problem_files import pack_paths, pack_problems
+from primsel.motion.problems import Problem
 from primsel.motion.study import (
     PATH_TOLERANCE,
     STATUS_CODES,

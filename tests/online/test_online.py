@@ -10,9 +10,10 @@ from primsel.io import write_csv
 from primsel.motion.adaptation import AdaptParams
 from primsel.motion.certify import path_is_certified
 from primsel.motion.collision import densify, path_is_free
+from primsel.motion.features import features
 from primsel.motion.planning import plan
 from primsel.motion.point_robot import PointDiscDomain
-from primsel.motion.problems import Problem, features
+from primsel.motion.problems import Problem
 from primsel.online import (
     make_select_fn,
     online_rows,

@@ -9,7 +9,8 @@ import pytest
 
 from primsel.motion.arm import Arm
 from primsel.motion.collision import path_collision_mask
-from primsel.motion.problems import Problem, ProblemSampler
+from primsel.motion.planar_arm import ProblemSampler
+from primsel.motion.problems import Problem
 from primsel.selection import LEARNERS
 from primsel.selection.collision_count import (
     CollisionCountSelector,

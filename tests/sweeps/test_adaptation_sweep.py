@@ -8,7 +8,7 @@ import pytest
 
 from primsel.motion.costs import assemble_first, cost_pairs, cost_shard, first_problems
 from primsel.motion.domain import as_domain
-from primsel.motion.problems import pack_paths, pack_problems
+from primsel.motion.problem_files import pack_paths, pack_problems
 from primsel.motion.study import pool_problems
 from primsel.sweeps.adaptation import motion_cell_setup
 

@@ -263,7 +263,7 @@ def test_motion_library_paths_are_collision_free_in_their_problems(built):
     from primsel.motion.certify import path_is_certified
     from primsel.motion.collision import path_is_free
     from primsel.motion.planar_arm import make_arm
-    from primsel.motion.problems import unpack_paths
+    from primsel.motion.problem_files import unpack_paths
     from primsel.motion.study import library_problems
 
     with np.load(motion_dir(built, stage="library") / "library.npz") as z:
@@ -356,7 +356,7 @@ def test_two_clean_runs_give_identical_outputs(built, tmp_path):
 def test_baseline_rows_recomputed_from_saved_arrays(built):
     """The full-scan row of the baselines table, recomputed from data.npz alone."""
     from primsel.motion.planar_arm import make_arm
-    from primsel.motion.problems import unpack_paths, unpack_problems
+    from primsel.motion.problem_files import unpack_paths, unpack_problems
     from primsel.selection.evaluation import adaptation_loss
     from primsel.selection.registry import make_selector
 

@@ -3,8 +3,10 @@
 Modules
 -------
 domain                the seam: the MotionDomain protocol the study uses, make_domain
-planar_arm            the paper's domain: the arm below as a MotionDomain (motion.domain)
+planar_arm            the paper's domain: the arm below as a MotionDomain (motion.domain),
+                      with the arm's obstacle sampler
 point_robot           a second domain: a point robot among the same discs (not in the paper)
+disc_domain           what both domains of disc problems share: features, packing, summaries
 study                 the pipeline steps the workflow scripts call (domain-agnostic):
                       problem pools, planning shards, the library
 costs                 the cost steps: failure-rate shards of (problem, primitive) pairs and
@@ -14,7 +16,9 @@ geometry              the arm's constants, polynomial sin/cos, kinematics, numpy
                       segment-circle tests
 collision             the arm's compiled (numba) collision checks: configurations, motions,
                       densified paths
-problems              disc problems, keyed sampler, grid features, .npz packing
+problems              disc problems and their keyed draw
+features              the problems' grid features (distance to the nearest obstacle)
+problem_files         problems and paths as arrays for .npz files
 planning              OMPL PRM* library planning with an exact motion validator
 adaptation            package: the one trial loop (failure_rates, adapt_once), the seam a
                       robot supplies its checks through, the planar arm's checks, the numpy

@@ -131,7 +131,7 @@ class Arm:
 
         The arm at ``q(s) = start + s (goal - start)``, and on it the point at arc length
         ``u`` times the reach from the base (the clutter generator of
-        :class:`~primsel.motion.problems.ProblemSampler` places obstacles near these).
+        :class:`~primsel.motion.planar_arm.ProblemSampler` places obstacles near these).
 
         Parameters
         ----------

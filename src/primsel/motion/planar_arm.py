@@ -1,10 +1,12 @@
 """The paper's motion domain: the planar arm among discs (``motion.domain: planar_arm``).
 
-A thin adapter: the geometry and checkers are :class:`primsel.motion.arm.Arm`'s, problems,
-features and packing :mod:`primsel.motion.problems`', adaptation
-:mod:`primsel.motion.adaptation`'s. Config: ``motion.arm`` (``link_lengths``, ``start``,
-``goal``, or ``n_links`` for :meth:`Arm.with_links`) and ``motion.problems`` (obstacle
-distribution, optional ``clutter``, and feature grid).
+A thin adapter: the geometry and checkers are :class:`primsel.motion.arm.Arm`'s, the disc
+problems :mod:`primsel.motion.problems`' (drawn by the arm's :class:`ProblemSampler`, which
+redraws an obstacle touching the arm at its start or goal), features and packing those of
+:mod:`primsel.motion.disc_domain`, adaptation :mod:`primsel.motion.adaptation`'s. Config:
+``motion.arm`` (``link_lengths``, ``start``, ``goal``, or ``n_links`` for
+:meth:`Arm.with_links`) and ``motion.problems`` (obstacle distribution, optional ``clutter``,
+and feature grid).
 
 The paper's arm has 4 links; the domain plans, verifies, samples, computes features and
 adapts (``failure_rates``, ``adapt_once``: the trial loop on the arm's robot,
@@ -26,12 +28,10 @@ from primsel.motion.adaptation.driver import LoopAdaptation
 from primsel.motion.adaptation.params import DEFAULT_PARAMS, AdaptParams
 from primsel.motion.adaptation.seam import LoopRobot
 from primsel.motion.arm import DEFAULT_ARM, Arm
-from primsel.motion.problems import (
-    DiscProblemDomain,
-    Problem,
-    ProblemSampler,
-    feature_grid,
-)
+from primsel.motion.disc_domain import DiscProblemDomain
+from primsel.motion.features import feature_grid
+from primsel.motion.geometry import link_collisions
+from primsel.motion.problems import Problem, draw_discs
 
 #: Keys of ``motion.adapt`` that make :class:`~primsel.motion.adaptation.AdaptParams`.
 ADAPT_KEYS = ("resolution", "sigma_deg", "taper", "merge_gap", "max_rounds", "length_cap")
@@ -89,6 +89,119 @@ def make_arm(arm_cfg: Mapping) -> Arm:
         )
     except (TypeError, ValueError) as err:
         raise ValueError(f"motion.arm: {err}") from err
+
+
+@dataclass(frozen=True)
+class ProblemSampler:
+    """Random problems of the motion study.
+
+    Defaults (documented choices, the paper gives none):
+
+    * obstacle count uniform in ``{min_obstacles, ..., max_obstacles}`` = 1..8;
+    * centres uniform in the task-space box ``[-box, box]^2`` with ``box = 1.2`` (20 % beyond
+      the arm's reach of 1.0, so obstacles can also sit just outside the reach);
+    * radii uniform in ``[0.05, 0.25]`` (from a fifth of a link to a whole link length);
+    * an obstacle touching the arm at the start or goal configuration is redrawn
+      (centre and radius both), at most ``max_redraws`` times per obstacle;
+    * ``clutter`` (default 0, not from the paper): the probability that an obstacle is placed
+      near the straight start-goal sweep instead (centre :meth:`Arm.sweep_point` at uniform
+      s, u plus an offset uniform in ``[-r, r]^2``, clipped to the box), so the straight
+      path is rarely free; at 0 nothing extra is drawn (the problems without the option).
+    """
+
+    arm: Arm = Arm()
+    min_obstacles: int = 1
+    max_obstacles: int = 8
+    box: float = 1.2
+    min_radius: float = 0.05
+    max_radius: float = 0.25
+    max_redraws: int = 10_000
+    clutter: float = 0.0
+
+    def __post_init__(self):
+        if not 0 <= self.min_obstacles <= self.max_obstacles:
+            raise ValueError(
+                f"need 0 <= min_obstacles <= max_obstacles, got {self.min_obstacles}, "
+                f"{self.max_obstacles}"
+            )
+        if not 0 < self.min_radius <= self.max_radius:
+            raise ValueError(
+                f"need 0 < min_radius <= max_radius, got {self.min_radius}, {self.max_radius}"
+            )
+        if not self.box > 0:
+            raise ValueError(f"box must be positive, got {self.box}")
+        if not 0.0 <= self.clutter <= 1.0:
+            raise ValueError(f"clutter must be in [0, 1], got {self.clutter}")
+
+    def _near_sweep(self, g: np.random.Generator, radius: float) -> np.ndarray:
+        c = self.arm.sweep_point(g.uniform(), g.uniform()) + g.uniform(-radius, radius, size=2)
+        return np.clip(c, -self.box, self.box)
+
+    def _touches_start_or_goal(self, centre: np.ndarray, radius: float) -> bool:
+        q = np.stack([self.arm.start_q, self.arm.goal_q])
+        hits = link_collisions(q, self.arm.lengths, centre[None, :], np.array([radius]))
+        return bool(np.any(hits))
+
+    def sample(self, seed: int, pool: str, problem_id: int) -> Problem:
+        """The problem ``problem_id`` of pool ``pool`` under ``seed`` (deterministic).
+
+        Parameters
+        ----------
+        seed, pool, problem_id : int, str, int
+            The study's seed, the pool's stream name ("library", "train", "test") and the
+            problem's index in its pool (>= 0).
+
+        Returns
+        -------
+        Problem
+            See :func:`draw_discs`; obstacles touching the arm at start or goal are redrawn.
+        """
+        return draw_discs(
+            seed,
+            pool,
+            problem_id,
+            blocked=self._touches_start_or_goal,
+            min_obstacles=self.min_obstacles,
+            max_obstacles=self.max_obstacles,
+            box=self.box,
+            min_radius=self.min_radius,
+            max_radius=self.max_radius,
+            max_redraws=self.max_redraws,
+            near=self._near_sweep if self.clutter > 0 else None,
+            near_fraction=self.clutter,
+        )
+
+    def sample_many(self, seed: int, pool: str, problem_ids: Sequence[int]) -> list[Problem]:
+        """The problems ``problem_ids`` of pool ``pool``: :meth:`sample` of each, in order.
+
+        Parameters
+        ----------
+        seed, pool : int, str
+            The study's seed and the pool's stream name.
+        problem_ids : sequence of int
+            Indices in the pool (>= 0), e.g. ``range(n)``; each problem depends only on its id.
+
+        Returns
+        -------
+        list of Problem
+            One problem per id.
+        """
+        return [self.sample(seed, pool, int(i)) for i in problem_ids]
+
+    def grid(self, n: int = 10) -> np.ndarray:
+        """The feature grid vertices (n*n, 2) over the task-space box, row-major in y then x.
+
+        Parameters
+        ----------
+        n : int
+            Vertices per side (>= 2).
+
+        Returns
+        -------
+        numpy.ndarray
+            :func:`feature_grid` of ``box`` and ``n``.
+        """
+        return feature_grid(self.box, n)
 
 
 def make_sampler(arm: Arm, problems_cfg: Mapping) -> ProblemSampler:

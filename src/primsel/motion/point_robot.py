@@ -2,7 +2,8 @@
 
 Not from the paper: the smallest domain that exercises the seam of
 :mod:`primsel.motion.domain` end to end. The problems are the arm's (disc sets drawn by
-:func:`primsel.motion.problems.draw_discs`, the same grid features); only the robot differs.
+:func:`primsel.motion.problems.draw_discs`, the same grid features,
+:mod:`primsel.motion.disc_domain`); only the robot differs.
 
 * State: the point ``(x, y)`` in the square ``[-half_width, half_width]^2``; start and goal
   are fixed (config ``motion.point_disc``: ``start``, ``goal``, ``half_width``, ``sigma``,
@@ -32,13 +33,10 @@ from primsel.motion.adaptation.driver import LoopAdaptation
 from primsel.motion.adaptation.params import taper_weights
 from primsel.motion.adaptation.seam import LoopRobot
 from primsel.motion.collision import densify
+from primsel.motion.disc_domain import DiscProblemDomain
+from primsel.motion.features import feature_grid
 from primsel.motion.point_checks import point_robot, segments_hit
-from primsel.motion.problems import (
-    DiscProblemDomain,
-    Problem,
-    draw_discs,
-    feature_grid,
-)
+from primsel.motion.problems import Problem, draw_discs
 
 
 @dataclass(frozen=True)

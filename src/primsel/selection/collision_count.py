@@ -35,7 +35,8 @@ from primsel.motion.collision import (
 )
 from primsel.motion.geometry import N_LINKS
 from primsel.motion.planar_arm import PlanarArmDomain, arm_of
-from primsel.motion.problems import Problem, unpack_paths, unpack_problems
+from primsel.motion.problem_files import unpack_paths, unpack_problems
+from primsel.motion.problems import Problem
 from primsel.seeding import rng
 from primsel.selection.base import check_positive_int
 
