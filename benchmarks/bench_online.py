@@ -38,7 +38,7 @@ from threadpoolctl import threadpool_limits
 from primsel.motion.adaptation import DEFAULT_PARAMS, failure_rates
 from primsel.motion.arm import DEFAULT_ARM
 from primsel.motion.features import features
-from primsel.motion.planar_arm import ProblemSampler
+from primsel.motion.planar_arm import PlanarArmDomain, ProblemSampler
 from primsel.motion.planning import plan
 from primsel.motion.problem_files import unpack_paths, unpack_problems
 from primsel.online.pipeline import run_online, run_planner_baseline
@@ -135,13 +135,14 @@ def main() -> None:
         paths, problems, ids, X, cost, selectors = (
             data_case(args) if args.data else synthetic_case(args)
         )
+        domain = PlanarArmDomain.for_arm(DEFAULT_ARM)
         runs = {}
         t0 = time.perf_counter()
         runs["prmstar"] = run_planner_baseline(
-            problems, DEFAULT_ARM, "prmstar", args.plan_time, args.seed, problem_ids=ids
+            problems, domain, "prmstar", args.plan_time, args.seed, problem_ids=ids
         )
         runs["rrtconnect"] = run_planner_baseline(
-            problems, DEFAULT_ARM, "rrtconnect", args.rrt_cap, args.seed, problem_ids=ids
+            problems, domain, "rrtconnect", args.rrt_cap, args.seed, problem_ids=ids
         )
         print(f"baselines planned in {time.perf_counter() - t0:.1f} s")
         fallbacks = [("", "prmstar")] + ([("+rrtc", "rrtconnect")] if args.rrt_fallback else [])
@@ -153,7 +154,7 @@ def main() -> None:
                     ids,
                     X,
                     paths,
-                    DEFAULT_ARM,
+                    domain,
                     adapt_params=DEFAULT_PARAMS,
                     plan_time_s=args.plan_time,
                     seed=args.seed,

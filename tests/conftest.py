@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from primsel.motion.arm import Arm
-from primsel.motion.planar_arm import ProblemSampler
+from primsel.motion.planar_arm import PlanarArmDomain, ProblemSampler
 from primsel.motion.planning import plan
 from primsel.motion.problems import Problem
 from primsel.synthetic.datasets import SyntheticSpec, make_synthetic
@@ -27,6 +27,12 @@ def rng():
 @pytest.fixture(scope="session")
 def arm() -> Arm:
     return Arm()
+
+
+@pytest.fixture(scope="session")
+def arm_domain(arm) -> PlanarArmDomain:
+    """The planar-arm domain of ``arm`` (without problem settings), for the pipelines."""
+    return PlanarArmDomain.for_arm(arm)
 
 
 @pytest.fixture(scope="session")

@@ -4,14 +4,14 @@ import numpy as np
 import pytest
 
 from primsel.codebase import direct_imports
-from primsel.motion.adaptation import AdaptParams
+from primsel.motion.adaptation import AdaptParams, failure_rates
+from primsel.motion.adaptation.arm_robot import arm_robot
 from primsel.motion.arm import Arm
-from primsel.motion.costs import cost_shard
+from primsel.motion.costs import COST_STREAMS, cost_shard
 from primsel.motion.domain import (
     ADAPT_KEYS,
     ARM_DOMAINS,
     MotionDomain,
-    as_domain,
     domain_config,
     make_domain,
 )
@@ -64,7 +64,7 @@ def test_the_arm_domain_samples_and_features_like_the_arm_sampler():
 
 
 def test_planning_through_the_domain_equals_planning_with_the_arm(arm, blocking_problem):
-    domain = as_domain(arm)
+    domain = PlanarArmDomain.for_arm(arm)
     assert isinstance(domain, PlanarArmDomain) and domain.arm is arm
     a = plan(blocking_problem, domain, seed=3, termination="vertices", n_vertices=250)
     b = plan(blocking_problem, arm, seed=3, termination="vertices", n_vertices=250)
@@ -75,16 +75,19 @@ def test_planning_through_the_domain_equals_planning_with_the_arm(arm, blocking_
 
 def test_costs_through_the_domain_equal_the_arm_kernel(tiny_library, arm):
     paths, problems = tiny_library
-    kw = {"split": "train", "seed": 2, "n_trials": 5, "params": AdaptParams(max_rounds=4)}
+    params = AdaptParams(max_rounds=4)
+    kw = {"seed": 2, "n_trials": 5, "params": params}
     pairs = (np.array([0, 1, 3, 7]), np.array([0, 2, 1, 3]))
-    by_domain, _ = cost_shard(paths, problems, *pairs, domain=PlanarArmDomain(arm), **kw)
-    by_arm, _ = cost_shard(paths, problems, *pairs, arm=arm, **kw)
-    for key, value in by_arm.items():
-        np.testing.assert_array_equal(by_domain[key], value)
-    with pytest.raises(ValueError, match="not both"):
-        cost_shard(paths, problems, *pairs, domain=as_domain(arm), arm=arm, **kw)
-    with pytest.raises(TypeError, match="motion domain or an Arm"):
-        as_domain("arm")
+    by_domain, _ = cost_shard(
+        paths, problems, *pairs, split="train", domain=PlanarArmDomain.for_arm(arm), **kw
+    )
+    by_kernel, stats = failure_rates(
+        paths, problems, *pairs, stream=COST_STREAMS["train"], robot=arm_robot(arm), **kw
+    )
+    np.testing.assert_array_equal(by_domain["rate"], by_kernel)
+    np.testing.assert_array_equal(by_domain["colliding"], stats["colliding"])
+    with pytest.raises(TypeError, match="need an Arm"):
+        PlanarArmDomain.for_arm("arm")
 
 
 def test_every_domain_has_an_empty_problem_and_default_adaptation_settings(arm):

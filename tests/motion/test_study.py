@@ -66,11 +66,11 @@ def test_scaling_pairs_reproduce_the_main_edges_and_add_only_new_test_columns():
         cost_pairs("valid", 3, 5, 8, 4)
 
 
-def test_a_pairs_cost_does_not_depend_on_which_shard_computes_it(tiny_library, arm):
+def test_a_pairs_cost_does_not_depend_on_which_shard_computes_it(tiny_library, arm_domain):
     """Why columns can be reused between library sizes: costs are keyed by stable ids."""
     paths, problems = tiny_library
     params = AdaptParams(max_rounds=15)
-    kw = {"split": "test", "seed": 1, "n_trials": 10, "params": params, "arm": arm}
+    kw = {"split": "test", "seed": 1, "n_trials": 10, "params": params, "domain": arm_domain}
     prob, prim = (a.ravel() for a in np.meshgrid(range(len(problems)), range(len(paths))))
     every, _ = cost_shard(paths, problems, prob, prim, **kw)
     rate = every["rate"]
@@ -147,9 +147,9 @@ def test_same_path_tolerance(candidate_paths):
     assert same_path(a, a_moved, tol=1e-5)
 
 
-def test_library_skips_and_counts_repeated_paths_in_id_order(candidate_paths, arm):
+def test_library_skips_and_counts_repeated_paths_in_id_order(candidate_paths, arm_domain):
     shard, arrays = _candidates(candidate_paths)
-    lib, summary, _ = build_library(_split(shard, 3), arrays, 4, arm, 0.05)
+    lib, summary, _ = build_library(_split(shard, 3), arrays, 4, arm_domain, 0.05)
     # 2 repeats S and 5 repeats it within 1e-12; 6 differs from 1 by 1e-6: kept
     assert lib["candidate_ids"].tolist() == [0, 1, 4, 6]
     stored = library_prefix(lib, 4)
@@ -162,55 +162,55 @@ def test_library_skips_and_counts_repeated_paths_in_id_order(candidate_paths, ar
     assert summary["n_duplicates"] == 2 and summary["n_unsolved_discarded"] == 1
     assert summary["n_solved"] == 7 and summary["distinct_paths"] is True
     # the largest pool the candidates give: every distinct path, the last one (7) included
-    lib, summary, _ = build_library([shard], arrays, 5, arm, 0.05)
+    lib, summary, _ = build_library([shard], arrays, 5, arm_domain, 0.05)
     assert lib["candidate_ids"].tolist() == [0, 1, 4, 6, 7]
     assert summary["n_duplicates"] == 2 and summary["n_candidates_considered"] == 8
 
 
-def test_paper_literal_library_keeps_repeated_paths(candidate_paths, arm):
+def test_paper_literal_library_keeps_repeated_paths(candidate_paths, arm_domain):
     shard, arrays = _candidates(candidate_paths)
-    lib, summary, _ = build_library([shard], arrays, 4, arm, 0.05, distinct_paths=False)
+    lib, summary, _ = build_library([shard], arrays, 4, arm_domain, 0.05, distinct_paths=False)
     assert lib["candidate_ids"].tolist() == [0, 1, 2, 4]  # the first solved ones
     assert summary["n_duplicates"] == 1 and summary["distinct_paths"] is False
     assert summary["n_candidates_considered"] == 5 and summary["n_unsolved_discarded"] == 1
-    lib, _, _ = build_library([shard], arrays, 7, arm, 0.05, distinct_paths=False)
+    lib, _, _ = build_library([shard], arrays, 7, arm_domain, 0.05, distinct_paths=False)
     assert lib["candidate_ids"].tolist() == [0, 1, 2, 4, 5, 6, 7]
 
 
-def test_too_few_distinct_paths_is_an_error_that_says_so(candidate_paths, arm):
+def test_too_few_distinct_paths_is_an_error_that_says_so(candidate_paths, arm_domain):
     shard, arrays = _candidates(candidate_paths)
     with pytest.raises(ValueError, match=r"only 5 of 8 .*7 solved, 2 skipped as repeated paths"):
-        build_library([shard], arrays, 6, arm, 0.05)
+        build_library([shard], arrays, 6, arm_domain, 0.05)
     with pytest.raises(ValueError, match="library_candidates"):
-        build_library([shard], arrays, 6, arm, 0.05)
+        build_library([shard], arrays, 6, arm_domain, 0.05)
     with pytest.raises(ValueError, match=r"only 7 of 8 .*\(7 solved\), but 8"):
-        build_library([shard], arrays, 8, arm, 0.05, distinct_paths=False)
+        build_library([shard], arrays, 8, arm_domain, 0.05, distinct_paths=False)
 
 
-def test_time_mode_never_stores_an_unsolvable_problem(arm, base_blocker):
+def test_time_mode_never_stores_an_unsolvable_problem(arm_domain, base_blocker):
     problems = [base_blocker, FREE, base_blocker, FREE]
     cfg = {"termination": "time", "time_limit_s": 0.1, "n_vertices": 3, "simplify": True}
-    shard, _ = plan_shard(problems, [0, 1, 2], arm, 0, cfg, 0.05)
+    shard, _ = plan_shard(problems, [0, 1, 2], arm_domain, 0, cfg, 0.05)
     assert shard["solved"].tolist() == [False, True, False]
     assert shard["status"][0] == STATUS_CODES["unsolved"]
     assert shard["path_offsets"].tolist()[:2] == [0, 0]  # no path stored for candidate 0
     _, arrays = _candidates([None, None, None], problems[:3])
-    lib, summary, _ = build_library([shard], arrays, 1, arm, 0.05)
+    lib, summary, _ = build_library([shard], arrays, 1, arm_domain, 0.05)
     assert lib["candidate_ids"].tolist() == [1]
     assert summary["n_unsolved_discarded"] == 1 and summary["n_candidates_considered"] == 2
     with pytest.raises(ValueError, match=r"only 1 of 3 .*\(1 solved"):
-        build_library([shard], arrays, 2, arm, 0.05)
+        build_library([shard], arrays, 2, arm_domain, 0.05)
 
 
 @pytest.fixture(scope="module")
-def planned_library(arm):
+def planned_library(arm_domain):
     """A library of 4 distinct PRM* paths from 10 sampled candidates (vertices mode)."""
     problems = ProblemSampler().sample_many(5, "library", range(10))
     cfg = {"termination": "vertices", "time_limit_s": 1.0, "n_vertices": 400, "simplify": True}
-    shard, _ = plan_shard(problems, range(10), arm, 5, cfg, 0.05)
+    shard, _ = plan_shard(problems, range(10), arm_domain, 5, cfg, 0.05)
     arrays = {f"library_{k}": v for k, v in pack_problems(problems).items()}
     arrays["library_X"] = features(problems)
-    lib, summary, _ = build_library([shard], arrays, 4, arm, 0.05)
+    lib, summary, _ = build_library([shard], arrays, 4, arm_domain, 0.05)
     return lib, summary
 
 
@@ -224,13 +224,13 @@ def test_planned_library_paths_are_distinct(planned_library):
     assert sum(p.shape[0] > 2 for p in paths) >= 3  # at most one is the straight path
 
 
-def test_a_primitive_adapted_to_its_own_problem_costs_zero(planned_library, arm):
+def test_a_primitive_adapted_to_its_own_problem_costs_zero(planned_library, arm_domain):
     lib, _ = planned_library
-    problems = library_problems(lib, arm)
+    problems = library_problems(lib, arm_domain)
     offsets = lib["path_offsets"]
     paths = [lib["path_points"][a:b] for a, b in zip(offsets[:-1], offsets[1:], strict=True)]
     ids = np.arange(len(paths))
-    kw = {"split": "test", "seed": 0, "n_trials": 20, "params": AdaptParams(), "arm": arm}
+    kw = {"split": "test", "seed": 0, "n_trials": 20, "params": AdaptParams(), "domain": arm_domain}
     own, timing = cost_shard(paths, problems, ids, ids, **kw)
     assert own["rate"].tolist() == [0.0] * len(paths)
     assert own["mean_rounds"].tolist() == [0.0] * len(paths)

@@ -42,7 +42,9 @@ def case(arm):
     return [straight, bent], problems
 
 
-def test_rrtconnect_fallback_solves_the_blocked_problem_and_lengths_are_simplified(case, arm):
+def test_rrtconnect_fallback_solves_the_blocked_problem_and_lengths_are_simplified(
+    case, arm, arm_domain
+):
     paths, problems = case
     out = run_online(
         lambda i: [1, 0][i],  # bent on problem 0; on problem 1 the straight sweep, with the
@@ -50,7 +52,7 @@ def test_rrtconnect_fallback_solves_the_blocked_problem_and_lengths_are_simplifi
         [10, 11],
         None,
         paths,
-        arm,
+        arm_domain,
         seed=3,
         adapt_params=AdaptParams(max_rounds=25),
         fallback="rrtconnect",
@@ -76,28 +78,30 @@ def test_rrtconnect_fallback_solves_the_blocked_problem_and_lengths_are_simplifi
         assert path_length(p) <= out["path_length"][i] + 1e-12
 
 
-def test_default_pipeline_records_no_simplified_lengths(case, arm):
+def test_default_pipeline_records_no_simplified_lengths(case, arm_domain):
     paths, problems = case
-    out = run_online(lambda i: 0, problems[:1], None, None, paths, arm, fallback=None)
+    out = run_online(lambda i: 0, problems[:1], None, None, paths, arm_domain, fallback=None)
     assert "path_length_simplified" not in out and "simplify_s" not in out
 
 
-def test_run_cost_threshold_times_the_planner_to_the_pipeline_length(case, arm):
+def test_run_cost_threshold_times_the_planner_to_the_pipeline_length(case, arm, arm_domain):
     _, problems = case
     straight = float(np.linalg.norm(arm.goal_q - arm.start_q))
-    out = run_cost_threshold(problems, [1.02 * straight, math.nan], arm, "prmstar", cap_s=10.0)
+    out = run_cost_threshold(
+        problems, [1.02 * straight, math.nan], arm_domain, "prmstar", cap_s=10.0
+    )
     np.testing.assert_array_equal(out["ran"], [True, False])
     assert out["reached"][0] and out["success"][0]
     assert out["raw_length"][0] <= 1.02 * straight and out["solve_s"][0] < 2.0
     assert np.isnan(out["total_s"][1]) and not out["reached"][1]
-    short = run_cost_threshold(problems[:1], [0.9 * straight], arm, cap_s=0.2)
+    short = run_cost_threshold(problems[:1], [0.9 * straight], arm_domain, cap_s=0.2)
     assert not short["reached"][0] and short["solve_s"][0] >= 0.18
     with pytest.raises(ValueError, match="planner"):
-        run_cost_threshold(problems, [1.0, 1.0], arm, "rrtconnect")
+        run_cost_threshold(problems, [1.0, 1.0], arm_domain, "rrtconnect")
     with pytest.raises(ValueError, match="thresholds"):
-        run_cost_threshold(problems, [1.0], arm)
+        run_cost_threshold(problems, [1.0], arm_domain)
     with pytest.raises(ValueError, match="positive"):
-        run_cost_threshold(problems, [1.0, -1.0], arm)
+        run_cost_threshold(problems, [1.0, -1.0], arm_domain)
 
 
 # --------------------------------------------------------------------------- statistics

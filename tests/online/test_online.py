@@ -58,7 +58,7 @@ def _check_paths(out, problems, arm):
             assert p is None and np.isnan(out["path_length"][i])
 
 
-def test_online_pipeline_exercises_the_fallback(hand_case, arm):
+def test_online_pipeline_exercises_the_fallback(hand_case, arm, arm_domain):
     from primsel.motion.adaptation import AdaptParams, failure_rates
 
     paths, problems = hand_case
@@ -71,7 +71,7 @@ def test_online_pipeline_exercises_the_fallback(hand_case, arm):
         [10, 11, 12],
         None,
         paths,
-        arm,
+        arm_domain,
         seed=3,
         return_paths=True,
         fallback_vertices=400,  # a fixed roadmap: the outcome does not depend on machine speed
@@ -89,9 +89,9 @@ def test_online_pipeline_exercises_the_fallback(hand_case, arm):
     _check_paths(out, problems, arm)
 
 
-def test_online_without_fallback_and_with_rrtconnect(hand_case, arm):
+def test_online_without_fallback_and_with_rrtconnect(hand_case, arm, arm_domain):
     paths, problems = hand_case
-    none = run_online(lambda i: 1, problems, None, None, paths, arm, fallback=None)
+    none = run_online(lambda i: 1, problems, None, None, paths, arm_domain, fallback=None)
     np.testing.assert_array_equal(none["success"], [True, False, False])
     assert not none["fallback_ran"].any()
     rrt = run_online(
@@ -100,7 +100,7 @@ def test_online_without_fallback_and_with_rrtconnect(hand_case, arm):
         None,
         None,
         paths,
-        arm,
+        arm_domain,
         fallback="rrtconnect",
         plan_time_s=5.0,  # a cap: RRTConnect stops at its first solution
         return_paths=True,
@@ -109,29 +109,33 @@ def test_online_without_fallback_and_with_rrtconnect(hand_case, arm):
     _check_paths(rrt, problems, arm)
 
 
-def test_online_with_feature_and_collision_count_selectors(hand_case, arm):
+def test_online_with_feature_and_collision_count_selectors(hand_case, arm_domain):
     paths, problems = hand_case
     X = features(problems)
     P = features([Problem(np.array([[0.0, -0.9]]), np.array([0.1]))] * 2) + np.array([[0], [1]])
     sel = EuclideanSelector().fit(P, X, np.zeros((3, 2)))
-    feat = run_online(sel, problems, None, X, paths, arm, fallback_vertices=400)
+    feat = run_online(sel, problems, None, X, paths, arm_domain, fallback_vertices=400)
     np.testing.assert_array_equal(feat["selected"], sel.select(X))
     assert np.all(feat["select_s"] > 0)
-    scan = run_online(FullScanSelector(), problems, None, None, paths, arm, fallback_vertices=400)
+    scan = run_online(
+        FullScanSelector(), problems, None, None, paths, arm_domain, fallback_vertices=400
+    )
     np.testing.assert_array_equal(scan["selected"], [0, 0, 0])  # ties -> lowest index
     np.testing.assert_array_equal(scan["success"], [True, True, False])
 
 
-def test_collision_count_adapter_matches_select_problems(tiny_library, arm):
+def test_collision_count_adapter_matches_select_problems(tiny_library, arm, arm_domain):
     paths, problems = tiny_library
     ids = np.arange(100, 100 + len(problems))
     for selector in (FullScanSelector(), LightningSelector(n_candidates=2, random_state=4)):
         want, _, _ = selector.select_problems(paths, problems, arm, query_ids=ids)
-        fn = make_select_fn(selector, paths=paths, problems=problems, domain=arm, query_ids=ids)
+        fn = make_select_fn(
+            selector, paths=paths, problems=problems, domain=arm_domain, query_ids=ids
+        )
         np.testing.assert_array_equal([fn(i) for i in range(len(problems))], want)
 
 
-def test_online_on_the_tiny_library(tiny_library, arm):
+def test_online_on_the_tiny_library(tiny_library, arm, arm_domain):
     paths, problems = tiny_library
     fast = AdaptParams(max_rounds=5)
     out = run_online(
@@ -140,7 +144,7 @@ def test_online_on_the_tiny_library(tiny_library, arm):
         None,
         None,
         paths,
-        arm,
+        arm_domain,
         adapt_params=fast,
         plan_time_s=0.1,
         return_paths=True,
@@ -160,7 +164,7 @@ def _between_samples_disc(arm):
     return Problem(centre[None, :], np.array([0.01]))
 
 
-def test_uncertified_adaptation_falls_back_and_is_counted(hand_case, arm):
+def test_uncertified_adaptation_falls_back_and_is_counted(hand_case, arm, arm_domain):
     paths, _ = hand_case
     problem = _between_samples_disc(arm)
     straight = paths[0]
@@ -172,7 +176,7 @@ def test_uncertified_adaptation_falls_back_and_is_counted(hand_case, arm):
         None,
         None,
         paths,
-        arm,
+        arm_domain,
         seed=3,
         return_paths=True,
         fallback_vertices=400,
@@ -184,7 +188,7 @@ def test_uncertified_adaptation_falls_back_and_is_counted(hand_case, arm):
     assert out["fallback_ran"][0] and out["fallback_success"][0] and out["success"][0]
     _check_paths(out, [problem], arm)
     assert not np.array_equal(out["paths"][0], densify(straight, 0.05))
-    base = run_planner_baseline([problem], arm, time_limit_s=0.2)
+    base = run_planner_baseline([problem], arm_domain, time_limit_s=0.2)
     rows = summarize({"prmstar": base, "pipe": out}, "prmstar")
     assert [r["n_uncertified"] for r in rows] == [0, 1]
     assert rows[1]["fallback_rate"] == 1.0
@@ -202,10 +206,10 @@ def test_rrtconnect_returns_a_collision_free_path(arm):
     assert r.seconds < 30.0  # stopped at its first solution, long before the 60 s cap
 
 
-def test_planner_baselines_and_summary(hand_case, arm):
+def test_planner_baselines_and_summary(hand_case, arm_domain):
     _, problems = hand_case
-    prm = run_planner_baseline(problems, arm, "prmstar", time_limit_s=0.1, seed=2)
-    rrt = run_planner_baseline(problems, arm, "rrtconnect", time_limit_s=0.2, seed=2)
+    prm = run_planner_baseline(problems, arm_domain, "prmstar", time_limit_s=0.1, seed=2)
+    rrt = run_planner_baseline(problems, arm_domain, "rrtconnect", time_limit_s=0.2, seed=2)
     np.testing.assert_array_equal(prm["success"], [True, True, False])
     np.testing.assert_array_equal(rrt["success"], [True, True, False])
     assert np.all(prm["total_s"] >= 0.09)
@@ -216,26 +220,26 @@ def test_planner_baselines_and_summary(hand_case, arm):
     assert rows["rrtconnect"]["success_rate"] == pytest.approx(2 / 3)
 
 
-def test_bad_inputs(hand_case, arm):
+def test_bad_inputs(hand_case, arm_domain):
     paths, problems = hand_case
     with pytest.raises(ValueError, match="planner"):
-        run_planner_baseline(problems, arm, "rrtstar")
+        run_planner_baseline(problems, arm_domain, "rrtstar")
     with pytest.raises(ValueError, match="planner"):
-        run_online(lambda i: 0, problems, None, None, paths, arm, fallback="bitstar")
+        run_online(lambda i: 0, problems, None, None, paths, arm_domain, fallback="bitstar")
     with pytest.raises(ValueError, match="problem_ids"):
-        run_online(lambda i: 0, problems, [1, 2], None, paths, arm)
+        run_online(lambda i: 0, problems, [1, 2], None, paths, arm_domain)
     with pytest.raises(ValueError, match="not a library path"):
-        run_online(lambda i: 5, problems, None, None, paths, arm, warmup=False)
+        run_online(lambda i: 5, problems, None, None, paths, arm_domain, warmup=False)
     with pytest.raises(ValueError, match="features X"):
-        run_online(EuclideanSelector(), problems, None, None, paths, arm)
+        run_online(EuclideanSelector(), problems, None, None, paths, arm_domain)
     with pytest.raises(TypeError, match="selector"):
-        run_online(3, problems, None, None, paths, arm)
+        run_online(3, problems, None, None, paths, arm_domain)
     with pytest.raises(TypeError, match="Problem"):
-        run_online(lambda i: 0, [np.zeros(3)], None, None, paths, arm)
+        run_online(lambda i: 0, [np.zeros(3)], None, None, paths, arm_domain)
     with pytest.raises(ValueError, match="plan_time_s"):
-        run_online(lambda i: 0, problems, None, None, paths, arm, plan_time_s=0)
+        run_online(lambda i: 0, problems, None, None, paths, arm_domain, plan_time_s=0)
     with pytest.raises(ValueError, match="fallback_vertices"):
-        run_online(lambda i: 0, problems, None, None, paths, arm, fallback_vertices=2)
+        run_online(lambda i: 0, problems, None, None, paths, arm_domain, fallback_vertices=2)
 
 
 # --------------------------------------------------------------------------- another domain
@@ -315,7 +319,7 @@ def test_study_inputs_unpack_through_the_domain(point_case):
 # --------------------------------------------------------------------------- tables, figure
 
 
-def test_random_learner_draws_per_problem_and_progress_is_reported(hand_case, arm):
+def test_random_learner_draws_per_problem_and_progress_is_reported(hand_case, arm_domain):
     from primsel.selection import RandomSelector
 
     paths, problems = hand_case
@@ -332,14 +336,14 @@ def test_random_learner_draws_per_problem_and_progress_is_reported(hand_case, ar
         None,
         None,
         paths,
-        arm,
+        arm_domain,
         fallback=None,
         progress=lambda done, o: seen.append((done, int(o["success"][:done].sum()))),
     )
     assert seen == [(1, 1), (2, 1), (3, 1)] and out["success"].sum() == 1
     counts = []
     run_planner_baseline(
-        problems[:1], arm, "rrtconnect", 0.5, progress=lambda done, o: counts.append(done)
+        problems[:1], arm_domain, "rrtconnect", 0.5, progress=lambda done, o: counts.append(done)
     )
     assert counts == [1]
 

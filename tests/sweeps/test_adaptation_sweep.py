@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from primsel.motion.costs import assemble_first, cost_pairs, cost_shard, first_problems
-from primsel.motion.domain import as_domain
+from primsel.motion.domain import make_domain
 from primsel.motion.problem_files import pack_paths, pack_problems
 from primsel.motion.study import pool_problems
 from primsel.sweeps.adaptation import motion_cell_setup
@@ -64,7 +64,7 @@ def _problem_arrays(problems, n_train):
 
 def _shards(paths, arrays, counts, adapt, halves):
     """Cost shards of the first ``counts[split]`` problems of each split (in two halves)."""
-    domain = as_domain(None)
+    domain = make_domain()  # the default arm
     shards = {}
     for split, n in counts.items():
         prob, prim = cost_pairs(split, 3, n, len(paths), 2)
@@ -72,13 +72,14 @@ def _shards(paths, arrays, counts, adapt, halves):
         shards[split] = [
             cost_shard(
                 paths,
-                pool_problems(arrays, split)[:n],
+                pool_problems(arrays, split, domain)[:n],
                 prob[c],
                 prim[c],
                 split=split,
                 seed=3,
                 n_trials=6,
                 params=domain.adapt_params(adapt),
+                domain=domain,
             )[0]
             for c in cuts
         ]

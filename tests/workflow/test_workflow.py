@@ -262,7 +262,7 @@ def test_motion_outputs_have_the_documented_layout(built):
 def test_motion_library_paths_are_collision_free_in_their_problems(built):
     from primsel.motion.certify import path_is_certified
     from primsel.motion.collision import path_is_free
-    from primsel.motion.planar_arm import make_arm
+    from primsel.motion.planar_arm import PlanarArmDomain, make_arm
     from primsel.motion.problem_files import unpack_paths
     from primsel.motion.study import library_problems
 
@@ -270,7 +270,7 @@ def test_motion_library_paths_are_collision_free_in_their_problems(built):
         lib = {k: z[k] for k in z.files}
     arm = make_arm(TINY["motion"]["arm"])
     paths = unpack_paths(lib["path_points"], lib["path_offsets"])
-    for path, prob in zip(paths, library_problems(lib), strict=True):
+    for path, prob in zip(paths, library_problems(lib, PlanarArmDomain.for_arm(arm)), strict=True):
         assert path is not None
         np.testing.assert_allclose(path[0], arm.start_q)
         np.testing.assert_allclose(path[-1], arm.goal_q)

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from primsel.motion.domain import as_domain
+from primsel.motion.domain import MotionDomain
 from primsel.motion.study import packed_arrays
 from primsel.seeding import rng
 
@@ -85,8 +85,7 @@ def cost_shard(
     seed: int,
     n_trials: int,
     params: Any,
-    domain: Any = None,
-    arm: Any = None,
+    domain: MotionDomain,
 ) -> tuple[dict, dict]:
     """Failure rates of a shard of pairs: arrays for the shard file and timing stats.
 
@@ -106,10 +105,8 @@ def cost_shard(
         Trials per pair.
     params : object
         ``domain.adapt_params`` of the ``motion.adapt`` section.
-    domain : MotionDomain or Arm, optional
-        The robot (None: ``arm``, else the default arm).
-    arm : Arm, optional
-        The planar arm, for callers written against it; give ``domain`` or ``arm``.
+    domain : MotionDomain
+        The robot.
 
     Returns
     -------
@@ -120,9 +117,7 @@ def cost_shard(
     timing : dict
         Pair, trial and check counts and wall times.
     """
-    if domain is not None and arm is not None:
-        raise ValueError("give domain or arm, not both")
-    rates, st = as_domain(arm if domain is None else domain).failure_rates(
+    rates, st = domain.failure_rates(
         paths,
         problems,
         pair_problem,

@@ -387,26 +387,3 @@ def make_domain(cfg: Mapping | None = None) -> MotionDomain:
 
         return PointDiscDomain.from_config(cfg)
     raise ValueError(f"unknown motion domain {name!r}; known: {', '.join(DOMAIN_SECTIONS)}")
-
-
-def as_domain(obj: Any = None) -> MotionDomain:
-    """A domain from a domain, an :class:`~primsel.motion.arm.Arm` or None.
-
-    For callers written against the arm: an ``Arm`` becomes the planar-arm domain of that
-    arm (no problem settings), None the default arm's.
-
-    Parameters
-    ----------
-    obj : MotionDomain, Arm or None
-        A domain (returned as is), an arm, or None.
-
-    Returns
-    -------
-    MotionDomain
-        The domain.
-    """
-    if isinstance(obj, MotionDomain):
-        return obj
-    from primsel.motion.planar_arm import PlanarArmDomain
-
-    return PlanarArmDomain.for_arm(obj)

@@ -321,7 +321,7 @@ class PlanarArmDomain(LoopAdaptation, DiscProblemDomain):
         if arm is None:
             return cls()
         if not isinstance(arm, Arm):
-            raise TypeError(f"need a motion domain or an Arm, got {type(arm).__name__}")
+            raise TypeError(f"need an Arm, got {type(arm).__name__}")
         return cls(arm)
 
     # -------------------------------------------------------------- planning space

@@ -19,11 +19,10 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Sequence
-from typing import Any
 
 import numpy as np
 
-from primsel.motion.domain import MotionDomain, as_domain
+from primsel.motion.domain import MotionDomain
 from primsel.motion.planning import plan
 from primsel.seeding import derive_seed
 
@@ -87,7 +86,7 @@ def sample_pools(domain: MotionDomain, seed: int, sizes: dict[str, int]) -> tupl
     return out, summary
 
 
-def pool_problems(arrays: dict, pool: str, domain: Any = None) -> list:
+def pool_problems(arrays: dict, pool: str, domain: MotionDomain) -> list:
     """The problems of pool ``pool`` of a ``problems.npz`` file.
 
     Parameters
@@ -96,8 +95,8 @@ def pool_problems(arrays: dict, pool: str, domain: Any = None) -> list:
         The file's arrays.
     pool : str
         "library" (candidates), "train" or "test".
-    domain : MotionDomain, Arm or None
-        The domain that packed them (None: the default arm).
+    domain : MotionDomain
+        The domain that packed them.
 
     Returns
     -------
@@ -106,7 +105,7 @@ def pool_problems(arrays: dict, pool: str, domain: Any = None) -> list:
     """
     packed = packed_arrays(arrays, f"{pool}_")
     packed.pop("X", None)
-    return as_domain(domain).unpack_problems(packed)
+    return domain.unpack_problems(packed)
 
 
 def shard_ranges(n: int, n_shards: int) -> list[range]:
@@ -170,7 +169,6 @@ def plan_shard(
     timing : dict
         Wall times, kept apart for that reason.
     """
-    domain = as_domain(domain)
     results = []
     t0 = time.perf_counter()
     for n_done, i in enumerate(ids, start=1):
@@ -324,7 +322,6 @@ def build_library(
         If the shards do not cover the candidates exactly once, or fewer than
         ``n_library`` candidates qualify.
     """
-    domain = as_domain(domain)
     ids = np.concatenate([s["ids"] for s in shards])
     order = np.argsort(ids, kind="stable")
     ids = ids[order]
@@ -412,19 +409,19 @@ def library_prefix(library: dict, n: int) -> dict:
     return out
 
 
-def library_problems(library: dict, domain: Any = None) -> list:
+def library_problems(library: dict, domain: MotionDomain) -> list:
     """The problems of a library file's primitives.
 
     Parameters
     ----------
     library : dict
         The file's arrays (``problem_{key}``).
-    domain : MotionDomain, Arm or None
-        The domain that packed them (None: the default arm).
+    domain : MotionDomain
+        The domain that packed them.
 
     Returns
     -------
     list
         ``domain.unpack_problems`` of the ``problem_`` arrays.
     """
-    return as_domain(domain).unpack_problems(packed_arrays(library, "problem_"))
+    return domain.unpack_problems(packed_arrays(library, "problem_"))

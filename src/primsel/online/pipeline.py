@@ -48,7 +48,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from primsel.motion.domain import MotionDomain, as_domain
+from primsel.motion.domain import MotionDomain
 from primsel.motion.planning import PLANNERS, path_length, simplify_path
 from primsel.online.planners import (
     check_planner,
@@ -104,8 +104,8 @@ def make_select_fn(
         The library's waypoint paths (geometry selectors).
     problems : sequence, optional
         The online problems of ``domain`` (geometry selectors).
-    domain : MotionDomain or Arm, optional
-        The robot (geometry selectors); None: the default arm.
+    domain : MotionDomain, optional
+        The robot (geometry selectors: needed, and it must be the planar_arm domain).
     query_ids : sequence of int, optional
         The problems' stable ids, keying Lightning's candidate draw (default 0..n-1).
 
@@ -115,9 +115,9 @@ def make_select_fn(
         ``select(i) -> int``, the library index chosen for problem ``i``.
     """
     if _is_geometry_selector(selector):
-        if paths is None or problems is None:
-            raise ValueError("a collision-count selector needs paths and problems")
-        query = selector.prepare(paths, problems, as_domain(domain), query_ids)
+        if paths is None or problems is None or domain is None:
+            raise ValueError("a collision-count selector needs paths, problems and the domain")
+        query = selector.prepare(paths, problems, domain, query_ids)
 
         def select_cc(i: int) -> int:
             return query(i)[0]
@@ -191,8 +191,8 @@ def run_online(
         Their features (feature-space selectors).
     paths : sequence of (m_j, state_dim) arrays
         The library's waypoint paths (index = primitive id).
-    domain : MotionDomain or Arm, optional
-        The robot; None: the default arm.
+    domain : MotionDomain
+        The robot (required; its default only keeps the positional order).
     adapt_params : object, optional
         The adaptation's settings, ``domain.adapt_params`` of a ``motion.adapt`` section
         (its round budget and resolution e); None: the domain's defaults.
@@ -250,7 +250,8 @@ def run_online(
         or fallback_vertices < 3
     ):
         raise ValueError(f"fallback_vertices must be an integer >= 3, got {fallback_vertices!r}")
-    domain = as_domain(domain)
+    if domain is None:
+        raise TypeError("run_online needs the motion domain")
     if adapt_params is None:
         adapt_params = domain.adapt_params()
     if not plan_time_s > 0:

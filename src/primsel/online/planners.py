@@ -21,7 +21,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from primsel.motion.domain import MotionDomain, as_domain
+from primsel.motion.domain import MotionDomain
 from primsel.motion.planning import (
     COST_PLANNERS,
     DEFAULT_RESOLUTION,
@@ -180,7 +180,7 @@ def check_planner(name, allow_none: bool = False) -> str | None:
 
 def run_planner_baseline(
     problems: Sequence,
-    domain: MotionDomain | None = None,
+    domain: MotionDomain,
     planner: str = "prmstar",
     time_limit_s: float = 1.0,
     seed: int = 0,
@@ -196,8 +196,8 @@ def run_planner_baseline(
     ----------
     problems : sequence of n problems
         The problems (of ``domain``).
-    domain : MotionDomain or Arm, optional
-        The robot; None: the default arm.
+    domain : MotionDomain
+        The robot.
     planner : {"prmstar", "rrtconnect"}
         PRM* for ``time_limit_s`` (the paper's baseline, 1 s) or RRTConnect to its first
         solution.
@@ -222,7 +222,6 @@ def run_planner_baseline(
         ``path_length`` (NaN when unsolved), ``vertices``.
     """
     planner = check_planner(planner)
-    domain = as_domain(domain)
     if not time_limit_s > 0:
         raise ValueError(f"time_limit_s must be positive, got {time_limit_s}")
     problems, ids = check_problems(problems, problem_ids)
@@ -253,7 +252,7 @@ def run_planner_baseline(
 def run_cost_threshold(
     problems: Sequence,
     thresholds,
-    domain: MotionDomain | None = None,
+    domain: MotionDomain,
     planner: str = "prmstar",
     cap_s: float = 1.0,
     seed: int = 0,
@@ -272,8 +271,8 @@ def run_cost_threshold(
     thresholds : (n,) array_like
         The path length c of each problem (e.g. the pipeline's simplified length); a NaN
         (no target: the pipeline found no path) skips the problem.
-    domain : MotionDomain or Arm, optional
-        The robot; None: the default arm.
+    domain : MotionDomain
+        The robot.
     planner : {"prmstar", "bitstar", "aitstar"}
         One of :data:`~primsel.motion.planning.COST_PLANNERS` in the installed wheel.
     cap_s : float
@@ -313,7 +312,6 @@ def run_cost_threshold(
         raise ValueError(f"planner must be one of {have} (this OMPL wheel), got {planner!r}")
     if not cap_s > 0:
         raise ValueError(f"cap_s must be positive, got {cap_s}")
-    domain = as_domain(domain)
     problems, ids = check_problems(problems, problem_ids)
     n = len(problems)
     c = np.asarray(thresholds, dtype=np.float64)

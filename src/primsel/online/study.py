@@ -8,14 +8,14 @@ from collections.abc import Callable
 
 import numpy as np
 
-from primsel.motion.domain import MotionDomain, as_domain
+from primsel.motion.domain import MotionDomain
 from primsel.motion.planning import DEFAULT_RESOLUTION
 from primsel.online.pipeline import run_online, run_planner_baseline
 
 log = logging.getLogger(__name__)
 
 
-def study_inputs(data: dict, n_problems: int, domain: MotionDomain | None = None) -> dict:
+def study_inputs(data: dict, n_problems: int, domain: MotionDomain) -> dict:
     """The first ``n_problems`` test problems of a motion study's data and its library.
 
     Parameters
@@ -25,8 +25,8 @@ def study_inputs(data: dict, n_problems: int, domain: MotionDomain | None = None
         ``test_<key>``, ``primitive_path_points``, ``primitive_path_offsets``).
     n_problems : int
         How many test problems to take (fewer if the data has fewer).
-    domain : MotionDomain or Arm, optional
-        The domain that packed them (None: the default arm).
+    domain : MotionDomain
+        The domain that packed them.
 
     Returns
     -------
@@ -35,7 +35,6 @@ def study_inputs(data: dict, n_problems: int, domain: MotionDomain | None = None
         key the adaptation and planner seeds), ``X`` (their features) and ``paths`` (the
         library's waypoint paths).
     """
-    domain = as_domain(domain)
     n = min(int(n_problems), data["test_X"].shape[0])
     packed = {k.removeprefix("test_"): v for k, v in data.items() if k.startswith("test_")}
     problems = domain.unpack_problems(packed)
@@ -94,7 +93,7 @@ def run_method(
         (:func:`~primsel.online.pipeline.run_planner_baseline`).
     n_problems : int
         How many test problems (fewer if the data has fewer; a warning is logged).
-    domain : MotionDomain or Arm
+    domain : MotionDomain
         The robot.
     seed : int
         The motion seed of the data (keys the adaptation and planner seeds).
@@ -113,7 +112,6 @@ def run_method(
     dict of (n,) arrays
         The run: per-problem arrays of ``run_online`` or ``run_planner_baseline``.
     """
-    domain = as_domain(domain)
     d = study_inputs(data, n_problems, domain)
     n = len(d["problems"])
     if n < n_problems:
