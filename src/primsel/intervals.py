@@ -24,7 +24,7 @@ intervals from here.
 from __future__ import annotations
 
 import numpy as np
-from scipy import stats
+from scipy import special
 
 #: Coverage of every interval in the tables.
 DEFAULT_LEVEL = 0.9
@@ -98,6 +98,8 @@ def bootstrap_mean_interval(
     level = _check_level(level)
     if np.all(v == v[0]):
         return float(v[0]), float(v[0])
+    from scipy import stats  # here, not at the top: it costs most jobs a second to import
+
     res = stats.bootstrap(
         (v,),
         np.mean,
@@ -212,7 +214,7 @@ def seed_paired_difference(a, b, *, level: float = DEFAULT_LEVEL) -> dict:
     if d.size < 2:
         return {"diff": mean, "diff_std": 0.0, "diff_lo": np.nan, "diff_hi": np.nan, "beats": False}
     std = float(d.std(ddof=1))
-    half = float(stats.t.ppf(0.5 + level / 2, d.size - 1)) * std / np.sqrt(d.size)
+    half = float(special.stdtrit(d.size - 1, 0.5 + level / 2)) * std / np.sqrt(d.size)
     return {
         "diff": mean,
         "diff_std": std,

@@ -6,6 +6,10 @@ background on this machine and ``tests/workflow/cluster/status.sh`` reports its 
 fresh Python process that re-reads the workflow, so the run only succeeds (and only equals
 the local run) if every job reads just its declared inputs and writes its declared outputs,
 with no state shared in memory. See docs/cluster.md.
+
+The same run is the workflow's determinism check: its jobs run in another order, in other
+processes and on one thread each (``--max-threads 1``; the local run gives the two-thread
+rule two), and every result file but the measurements equals the local run's.
 """
 
 import copy
@@ -21,6 +25,7 @@ from workflow.utils import (
     REPO,
     compare_outputs,
     make_workdir,
+    motion_dir,
     planned_jobs,
     result_files,
     run_snakemake,
@@ -48,6 +53,8 @@ def cluster_args(state) -> list[str]:
         "--jobs",
         "4",
         "--seconds-between-status-checks",
+        "1",
+        "--max-threads",
         "1",
     ]
 
@@ -79,11 +86,23 @@ def test_cluster_run_equals_the_local_run(small_reference, tmp_path):
     for jobid in submitted:
         exit_file = state / f"{jobid}.exit"
         assert exit_file.read_text().strip() == "0", (state / f"{jobid}.log").read_text()
+        job_log = (state / f"{jobid}.log").read_text()
         # the job ran the package of the copy in its environment (its log names it)
-        assert env["PYTHONPATH"] in (state / f"{jobid}.log").read_text()
+        assert env["PYTHONPATH"] in job_log
+        # on one thread, whatever its rule asks for
+        assert "--max-threads 1" in job_log
 
     assert len(result_files(cluster)) > 60
     assert compare_outputs(local, cluster) > 50
+    # the planning shards, the pool and the library are compared too (none is a measurement):
+    # the study plans in the default mode, a vertex budget, so planning is deterministic
+    default = yaml.safe_load((REPO / "config.yaml").read_text())["motion"]["planning"]
+    assert cfg["motion"]["planning"]["termination"] == default["termination"] == "vertices"
+    motion = [
+        motion_dir(local, stage="plan") / "shard0.npz",
+        *(motion_dir(local, stage="library") / n for n in ("pool.npz", "library.npz")),
+    ]
+    assert compare_outputs(local, cluster, only=[p.relative_to(local) for p in motion]) == 3
     assert planned_jobs(cluster) == []
 
 

@@ -13,7 +13,6 @@ import yaml
 from primsel.study_settings import resolve
 from workflow.utils import (
     REPO,
-    compare_outputs,
     make_workdir,
     motion_dir,
     motion_settings,
@@ -331,26 +330,6 @@ def test_editing_a_learner_module_reruns_exactly_its_jobs(built):
     }
     assert "figure1" in rules  # the tiny figure 1 draws lmnn_global
     assert planned_jobs(built) == []
-
-
-def test_two_clean_runs_give_identical_outputs(built, tmp_path):
-    """A second clean run, on 1 core instead of 2: identical tables, data and models.
-
-    The tiny config plans in the default mode (``termination: vertices``, as config.yaml):
-    every result file but the measurements (``TIMING_FILES``) is byte-identical, the
-    planning shards, the pool and the library included.
-    """
-    default = yaml.safe_load((REPO / "config.yaml").read_text())["motion"]["planning"]
-    assert TINY["motion"]["planning"]["termination"] == default["termination"] == "vertices"
-    work = make_workdir(tmp_path, copy.deepcopy(TINY))
-    run_snakemake(work, "--cores", "1")
-    assert compare_outputs(built, work) > 100
-    motion = [
-        motion_dir(built, stage="plan") / "shard0.npz",
-        *(motion_dir(built, stage="library") / n for n in ("pool.npz", "library.npz")),
-    ]
-    motion = [p.relative_to(built) for p in motion]
-    assert compare_outputs(built, work, only=motion) == 3  # none counts as a measurement
 
 
 def test_baseline_rows_recomputed_from_saved_arrays(built):
