@@ -39,8 +39,8 @@ test: bootstrap-dev
 	$(BIN)/pytest -n $(CORES) --dist loadgroup --durations=25
 
 lint: bootstrap-dev
-	$(BIN)/ruff check src tests workflow/scripts benchmarks analysis
-	$(BIN)/ruff format --check src tests workflow/scripts benchmarks analysis
+	$(BIN)/ruff check src tests workflow/scripts benchmarks analysis scripts
+	$(BIN)/ruff format --check src tests workflow/scripts benchmarks analysis scripts
 	$(BIN)/snakefmt --check Snakefile workflow/rules
 	$(BIN)/snakemake --lint
 
