@@ -20,5 +20,6 @@ dependencies:
       - threadpoolctl==3.8.0
       - jsonschema==4.26.0
       - pyyaml==6.0.4
+      - yourdfpy==0.0.60
       - snakemake==9.27.1
       - snakemake-executor-plugin-cluster-generic==1.0.9
