@@ -25,6 +25,8 @@ adaptation            package: the one trial loop (failure_rates, adapt_once), t
                       reference (test oracle) and diagnostics (budget calibration)
 point_checks          the point robot's exact checks, in numpy and for the trial loop
 rng                   counter-based random numbers identical in numba and numpy
+panda                 package: the Franka Emika Panda on MotionBenchMaker's problems (not in
+                      the paper): vendored data, model, exact check, certificate, its seam
 
 Submodules are imported lazily by the caller (``from primsel.motion.adaptation import ...``)
 so that importing the package does not compile kernels or import OMPL.

@@ -2,6 +2,8 @@
 
 The vendored data (``data/motionbenchmaker/``, :mod:`.data`), the robot's arrays from its
 URDF and SRDF (:mod:`.robot`), the problems from their MoveIt YAML (:mod:`.scenes`), the
-compiled kinematics (:mod:`.kinematics`) and an independent numpy check (:mod:`.oracle`).
-Design: ``docs/motionbenchmaker.md``.
+compiled kinematics (:mod:`.kinematics`), exact configuration check (:mod:`.checks`) and
+motion certificate (:mod:`.certify`), an independent numpy check (:mod:`.oracle`) and the
+robot behind the trial loop's seam (:mod:`.loop_robot`). Design:
+``docs/motionbenchmaker.md``.
 """
