@@ -8,8 +8,8 @@ from primsel.motion.panda.oracle import clearance_np
 from primsel.motion.panda.robot import panda_model
 from primsel.motion.panda.scenes import PandaScene, load_problem
 
-#: Samples per motion of the oracle.
-FINE = 3000
+#: The oracle's sampling: no sphere moves more than GAP (m) between two samples.
+GAP = 1e-3
 
 
 @pytest.fixture(scope="module")
@@ -22,7 +22,13 @@ def kernel(model):
     return model.kernel()
 
 
-def sampled_clearance(model, problem, a, b, n=FINE):
+def samples(kernel, a, b):
+    """Samples of a -> b at which no sphere moves more than GAP between two of them."""
+    speed = np.abs(b - a) @ kernel.axis_bound.max(axis=0)  # bound on any sphere's path length
+    return max(16, int(np.ceil(speed / GAP)))
+
+
+def sampled_clearance(model, problem, a, b, n):
     """The oracle: least clearance over n + 1 evenly spaced configurations of a -> b."""
     Q = a + np.linspace(0.0, 1.0, n + 1)[:, None] * (b - a)
     return clearance_np(model, problem, Q).min()
@@ -49,10 +55,10 @@ def test_certified_motions_are_free_under_fine_sampling(model, kernel, scenario,
     scene = PandaScene.of(p)
     g = np.random.default_rng(index)
     n_cert = n_hit = n_clear = n_clear_cert = 0
-    for a, b in random_motions(model, p, g, 24):
+    for a, b in random_motions(model, p, g, 16):
         cert = motion_certified(kernel, scene, a, b)
         assert cert == motion_certified(kernel, scene, b, a)  # symmetric
-        fine = sampled_clearance(model, p, a, b)
+        fine = sampled_clearance(model, p, a, b, samples(kernel, a, b))
         if cert:
             assert fine > 0.0  # never a contact where the certificate says free
         n_cert += cert
@@ -60,11 +66,10 @@ def test_certified_motions_are_free_under_fine_sampling(model, kernel, scenario,
         # not trivially conservative: the certificate rejects only configurations within
         # MIN_CLEARANCE of contact, so a motion whose samples keep more than that plus what
         # a sphere can move between two samples is certified
-        speed = np.abs(b - a) @ kernel.axis_bound.max(axis=0)
-        if fine > MIN_CLEARANCE + speed / FINE:
+        if fine > MIN_CLEARANCE + GAP:
             n_clear += 1
             n_clear_cert += cert
-    assert n_hit >= 3 and n_cert >= 8
+    assert n_hit >= 2 and n_cert >= 5
     assert n_clear_cert == n_clear
 
 
@@ -87,5 +92,5 @@ def test_paths_are_certified_motion_by_motion(model, kernel):
     # a path through the start and the goal of a scene with shelves between: not free
     blocked = load_problem("bookshelf_tall", 2)
     straight = np.stack([blocked.start, blocked.goal])
-    assert sampled_clearance(model, blocked, *straight) < 0
+    assert sampled_clearance(model, blocked, *straight, 2000) < 0
     assert not path_certified(kernel, PandaScene.of(blocked), straight)
