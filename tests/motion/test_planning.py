@@ -16,7 +16,10 @@ from primsel.motion.problems import Problem
 
 
 def test_plan_easy_problem_time_mode(arm, blocking_problem):
-    # a generous limit: time mode's roadmap depends on the machine's load, the test must not
+    # a generous limit: time mode's roadmap depends on the machine's load, the test must not;
+    # the checks are compiled first, so a cold compiled-code cache does not eat the second
+    state_free, motion_free = arm.checkers(blocking_problem, DEFAULT_RESOLUTION)
+    assert state_free(arm.start_q) and not motion_free(arm.start_q, arm.goal_q)
     r = plan(blocking_problem, arm, seed=1, termination="time", time_limit_s=1.0)
     assert r.solved and r.verified and r.vertices > 2
     assert r.path.shape[1] == 4

@@ -126,6 +126,21 @@ class Arm:
         """The goal configuration as a float64 array (n,)."""
         return np.asarray(self.goal, dtype=np.float64)
 
+    def endpoints(self, problem) -> tuple[np.ndarray, np.ndarray]:
+        """The start and goal of ``problem``: the arm's fixed ones, for every problem.
+
+        Parameters
+        ----------
+        problem : object
+            A problem of this space.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            float64 ``(state_dim,)`` start and goal.
+        """
+        return self.start_q, self.goal_q
+
     def sweep_point(self, s: float, u: float) -> np.ndarray:
         """A point of the arm on the straight start-goal motion.
 

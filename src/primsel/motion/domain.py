@@ -16,9 +16,13 @@ Domains (``motion.domain`` in the config; :func:`make_domain`):
 ``point_disc``
     A point robot in the plane among the same discs (:mod:`primsel.motion.point_robot`),
     the smallest second domain; parameters under ``motion.point_disc``.
+``panda_mbm``
+    The Franka Emika Panda on one of MotionBenchMaker's scenarios
+    (:mod:`primsel.motion.panda.domain`); parameters (scenario, split, feature grid) under
+    ``motion.panda``.
 
-Every domain also reads ``motion.problems`` (obstacle distribution and feature grid) when
-it has to sample problems or compute features. The implementations do not import this
+The disc domains also read ``motion.problems`` (obstacle distribution and feature grid)
+when they have to sample problems or compute features. The implementations do not import this
 module: they satisfy the protocol structurally, so the registry can import them.
 
 Beyond the protocol, the planar-arm domain carries the paper's compiled arm (its ``arm``,
@@ -41,7 +45,10 @@ from primsel.motion.planning import PlanningSpace
 DEFAULT_DOMAIN = "planar_arm"
 
 #: Registered domains: name -> the config section (under ``motion``) of its parameters.
-DOMAIN_SECTIONS = {"planar_arm": "arm", "point_disc": "point_disc"}
+DOMAIN_SECTIONS = {"planar_arm": "arm", "point_disc": "point_disc", "panda_mbm": "panda"}
+
+#: Domains whose problems are drawn from ``motion.problems`` (the others bring their own).
+DISC_DOMAINS = ("planar_arm", "point_disc")
 
 #: Domains whose robot is the paper's compiled arm (the arm-only parts need one).
 ARM_DOMAINS = ("planar_arm",)
@@ -59,6 +66,15 @@ ADAPT_KEYS = {
         "time_limit_s",
     ),
     "point_disc": ("resolution", "max_rounds", "length_cap"),
+    "panda_mbm": (
+        "resolution",
+        "sigma_deg",
+        "taper",
+        "merge_gap",
+        "max_rounds",
+        "length_cap",
+        "time_limit_s",
+    ),
 }
 
 
@@ -67,7 +83,7 @@ class MotionDomain(PlanningSpace, Protocol):
     """A robot and its problems, as the motion study uses them.
 
     Besides the planning space (:class:`~primsel.motion.planning.PlanningSpace`:
-    ``state_dim``, ``start_q``, ``goal_q``, ``state_bounds()``, ``checkers(problem,
+    ``state_dim``, ``endpoints(problem)``, ``state_bounds()``, ``checkers(problem,
     resolution)``, ``path_is_valid(path, problem, resolution)``), a domain provides the
     members below. Problems are opaque to the study: it only passes them back to the
     domain. Paths are float64 waypoint arrays (m, state_dim) from start to goal.
@@ -343,8 +359,9 @@ def domain_config(motion_cfg: Mapping, problems: bool = True) -> dict:
     motion_cfg : mapping
         The ``motion`` section.
     problems : bool
-        Include ``problems`` (obstacle distribution, feature grid): needed to sample
-        problems, compute features and draw Figure 2, not to plan or adapt.
+        Include ``problems`` (obstacle distribution, feature grid) for a disc domain:
+        needed to sample problems, compute features and draw Figure 2, not to plan or
+        adapt.
 
     Returns
     -------
@@ -356,7 +373,7 @@ def domain_config(motion_cfg: Mapping, problems: bool = True) -> dict:
         raise ValueError(f"unknown motion domain {name!r}; known: {', '.join(DOMAIN_SECTIONS)}")
     section = DOMAIN_SECTIONS[name]
     out = {"domain": name, section: dict(motion_cfg.get(section) or {})}
-    if problems:
+    if problems and name in DISC_DOMAINS:
         out["problems"] = dict(motion_cfg["problems"])
     return out
 
@@ -386,4 +403,8 @@ def make_domain(cfg: Mapping | None = None) -> MotionDomain:
         from primsel.motion.point_robot import PointDiscDomain
 
         return PointDiscDomain.from_config(cfg)
+    if name == "panda_mbm":
+        from primsel.motion.panda.domain import PandaDomain
+
+        return PandaDomain.from_config(cfg)
     raise ValueError(f"unknown motion domain {name!r}; known: {', '.join(DOMAIN_SECTIONS)}")

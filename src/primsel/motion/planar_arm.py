@@ -341,6 +341,21 @@ class PlanarArmDomain(LoopAdaptation, DiscProblemDomain):
         """The arm's goal configuration."""
         return self.arm.goal_q
 
+    def endpoints(self, problem) -> tuple[np.ndarray, np.ndarray]:
+        """The start and goal of ``problem``: the arm's fixed ones, for every problem.
+
+        Parameters
+        ----------
+        problem : object
+            A problem of this space.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            float64 ``(state_dim,)`` start and goal.
+        """
+        return self.arm.start_q, self.arm.goal_q
+
     def state_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """The joint limits, see :meth:`Arm.state_bounds`."""
         return self.arm.state_bounds()

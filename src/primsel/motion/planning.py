@@ -40,9 +40,10 @@ unsimplified roadmap path, and if that fails too the problem counts as unsolved.
 ``partialShortcutPath``, every new edge through the same motion validator) to a given path,
 e.g. an adapted primitive, so a planned and an adapted path are shortened alike.
 
-The robot enters only through a :class:`PlanningSpace` (state dimension and bounds, start
-and goal, checkers, path verification): the :class:`~primsel.motion.arm.Arm` is one, and
-every :class:`~primsel.motion.domain.MotionDomain` is one.
+The robot enters only through a :class:`PlanningSpace` (state dimension and bounds, each
+problem's start and goal, checkers, path verification): the
+:class:`~primsel.motion.arm.Arm` is one, and every
+:class:`~primsel.motion.domain.MotionDomain` is one.
 """
 
 from __future__ import annotations
@@ -99,13 +100,9 @@ class PlanningSpace(Protocol):
     def state_dim(self) -> int:
         """Dimension of a state (the OMPL ``RealVectorStateSpace`` dimension)."""
 
-    @property
-    def start_q(self) -> np.ndarray:
-        """The fixed start state (state_dim,)."""
-
-    @property
-    def goal_q(self) -> np.ndarray:
-        """The fixed goal state (state_dim,)."""
+    def endpoints(self, problem: Any) -> tuple[np.ndarray, np.ndarray]:
+        """The start and goal states (state_dim,) of ``problem`` (fixed for the paper's arm;
+        each MotionBenchMaker problem has its own)."""
 
     def state_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper bounds (state_dim,) each of the state space."""
@@ -364,7 +361,7 @@ def plan(
     Returns
     -------
     PlanResult
-        The verified path (end points set exactly to the space's start and goal) or None;
+        The verified path (end points set exactly to the problem's start and goal) or None;
         ``seconds`` is the time in ``solve``: under ``"cost"`` the time to the first
         solution within the threshold when ``threshold_reached``.
 
@@ -384,8 +381,7 @@ def plan(
     dim = int(space.state_dim)
     res = float(resolution)
     state_free, motion_free = space.checkers(problem, res)
-    start_q = np.asarray(space.start_q, dtype=np.float64)
-    goal_q = np.asarray(space.goal_q, dtype=np.float64)
+    start_q, goal_q = (np.asarray(q, dtype=np.float64) for q in space.endpoints(problem))
     if not state_free(start_q) or not state_free(goal_q):
         return PlanResult(None, math.nan, 0, 0.0, False, False, False, "invalid start or goal")
 

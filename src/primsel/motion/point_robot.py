@@ -178,6 +178,21 @@ class PointDiscDomain(LoopAdaptation, DiscProblemDomain):
         """The goal point (2,)."""
         return np.asarray(self.goal, dtype=np.float64)
 
+    def endpoints(self, problem) -> tuple[np.ndarray, np.ndarray]:
+        """The start and goal of ``problem``: the robot's fixed ones, for every problem.
+
+        Parameters
+        ----------
+        problem : object
+            A problem of this space.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            float64 ``(state_dim,)`` start and goal.
+        """
+        return self.start_q, self.goal_q
+
     def state_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """The workspace square."""
         return np.full(2, -self.half_width), np.full(2, self.half_width)

@@ -13,7 +13,13 @@ from primsel.motion.panda.checks import (
 from primsel.motion.panda.oracle import clearance_np, collisions_np, obstacle_gaps
 from primsel.motion.panda.oracle import sphere_centres_np as centres_np
 from primsel.motion.panda.robot import panda_model
-from primsel.motion.panda.scenes import SCENARIOS, PandaScene, load_all, load_problem
+from primsel.motion.panda.scenes import (
+    INVALID_PROBLEMS,
+    SCENARIOS,
+    PandaScene,
+    load_all,
+    load_problem,
+)
 
 #: Rounding band: configurations this close to contact may be decided either way.
 BAND = 1e-9
@@ -154,6 +160,7 @@ def test_699_of_the_700_problems_are_valid_the_invalid_one_a_goal(model, kernel)
                 bad.append((p.name, end))
     assert len(problems) - len({name for name, _ in bad}) == 699
     assert bad == [("table_pick/41", "goal")]
+    assert {n for n, _ in bad} == {f"{s}/{i}" for s, ids in INVALID_PROBLEMS.items() for i in ids}
     p = load_problem("table_pick", 41)
     gaps = obstacle_gaps(model, p, centres_np(model, p.goal[None]))[0]
     s, o = np.unravel_index(np.argmin(gaps), gaps.shape)

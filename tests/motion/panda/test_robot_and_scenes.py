@@ -15,6 +15,7 @@ from primsel.motion.panda.oracle import sphere_centres_np
 from primsel.motion.panda.robot import READY, panda_model
 from primsel.motion.panda.scenes import (
     SCENARIOS,
+    VARYING_START,
     PandaScene,
     load_problem,
     load_scenario,
@@ -146,8 +147,8 @@ def test_each_scenario_has_100_problems_with_its_obstacles_and_start(name, model
     assert [p.index for p in problems] == list(range(1, 101))
     assert {(p.n_boxes, p.n_capsules) for p in problems} == {EXPECTED_COUNTS[name]}
     starts = np.array([p.start for p in problems])
-    if name == "table_under_pick":
-        assert len(np.unique(starts, axis=0)) == 100
+    if name in VARYING_START:
+        assert name == "table_under_pick" and len(np.unique(starts, axis=0)) == 100
     else:
         np.testing.assert_array_equal(starts, np.tile(READY, (100, 1)))
     goals = np.array([p.goal for p in problems])

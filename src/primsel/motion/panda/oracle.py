@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from primsel.motion.panda.robot import PandaModel
-from primsel.motion.panda.scenes import PandaProblem
+from primsel.motion.panda.scenes import PandaProblem, obstacle_distances
 
 
 def _axis_rotations(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
@@ -50,20 +50,7 @@ def sphere_centres_np(model: PandaModel, Q: np.ndarray) -> np.ndarray:
 
 def obstacle_gaps(model: PandaModel, problem: PandaProblem, X: np.ndarray) -> np.ndarray:
     """(p, S, B + C): distance from each sphere to each box, then capsule, minus radii."""
-    r = model.sphere_radius[None, :, None]
-    rel = X[:, :, None, :] - problem.box_centre[None, None]  # (p, S, B, 3)
-    local = np.einsum("bij,psbj->psbi", problem.box_axes, rel)
-    outside = np.maximum(np.abs(local) - problem.box_half[None, None], 0.0)
-    box = np.linalg.norm(outside, axis=-1) - r
-    a = problem.capsule_a
-    d = problem.capsule_b - a
-    dd = np.sum(d * d, axis=1)
-    w = X[:, :, None, :] - a[None, None]  # (p, S, C, 3)
-    t = np.einsum("pscj,cj->psc", w, d) / np.where(dd > 0, dd, 1.0)
-    t = np.clip(np.where(dd > 0, t, 0.0), 0.0, 1.0)
-    e = w - t[..., None] * d[None, None]
-    cap = np.linalg.norm(e, axis=-1) - r - problem.capsule_radius[None, None]
-    return np.concatenate([box, cap], axis=2)
+    return obstacle_distances(problem, X) - model.sphere_radius[None, :, None]
 
 
 def self_sphere_pairs(model: PandaModel) -> tuple[np.ndarray, np.ndarray]:

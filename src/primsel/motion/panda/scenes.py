@@ -50,6 +50,13 @@ SCENARIOS = (
 #: The scenario whose cylinders are boxes (VAMP's rule).
 CYLINDER_AS_BOX = frozenset({"box"})
 
+#: The scenario whose problems each have their own start (the others start at ``READY``).
+VARYING_START = frozenset({"table_under_pick"})
+
+#: Problems whose start or goal is in contact under this collision model, by scenario: left
+#: out of the study's splits (``docs/motionbenchmaker.md``; the tests recompute the list).
+INVALID_PROBLEMS = {"table_pick": (41,)}
+
 _SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 _MEMBER = re.compile(r"problems/(?P<scenario>\w+)_panda/(?P<kind>scene|request)(?P<i>\d+)\.yaml")
 
@@ -218,6 +225,36 @@ def parse_problem(
         capsule_radius=np.array(caps_r, dtype=np.float64),
         names=tuple(box_names + cap_names),
     )
+
+
+def obstacle_distances(problem: PandaProblem, X: np.ndarray) -> np.ndarray:
+    """Distance from each point to each obstacle's surface: the boxes', then the capsules'.
+
+    Parameters
+    ----------
+    problem : PandaProblem
+        The obstacles.
+    X : numpy.ndarray
+        Points (..., 3).
+
+    Returns
+    -------
+    numpy.ndarray
+        (..., B + C): 0 inside a box, negative inside a capsule (the distance to its axis
+        segment minus its radius).
+    """
+    X = np.asarray(X, dtype=np.float64)
+    rel = X[..., None, :] - problem.box_centre  # (..., B, 3)
+    local = np.einsum("bij,...bj->...bi", problem.box_axes, rel)
+    box = np.linalg.norm(np.maximum(np.abs(local) - problem.box_half, 0.0), axis=-1)
+    a = problem.capsule_a
+    d = problem.capsule_b - a
+    dd = np.sum(d * d, axis=1)
+    w = X[..., None, :] - a  # (..., C, 3)
+    t = np.einsum("...cj,cj->...c", w, d) / np.where(dd > 0, dd, 1.0)
+    t = np.clip(np.where(dd > 0, t, 0.0), 0.0, 1.0)
+    cap = np.linalg.norm(w - t[..., None] * d, axis=-1) - problem.capsule_radius
+    return np.concatenate([box, cap], axis=-1)
 
 
 @cache
@@ -422,12 +459,15 @@ class PandaScene(NamedTuple):
 
 __all__ = [
     "CYLINDER_AS_BOX",
+    "INVALID_PROBLEMS",
     "SCENARIOS",
+    "VARYING_START",
     "PandaProblem",
     "PandaScene",
     "load_all",
     "load_problem",
     "load_scenario",
+    "obstacle_distances",
     "parse_problem",
     "quaternion_matrix",
     "scenario_indices",
