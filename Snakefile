@@ -19,6 +19,7 @@ include: "workflow/rules/scaling.smk"
 include: "workflow/rules/online.smk"
 include: "workflow/rules/summary.smk"
 include: "workflow/rules/difficulty.smk"
+include: "workflow/rules/mbm.smk"
 
 
 rule all:

@@ -289,3 +289,33 @@ difficulty:
     cost_cap_s: 5.0         # a planner run to the learned pipeline's path length, at most this long
     equal_length_planners: [prmstar, bitstar]   # the asymptotically optimal planners so run
                                                 # (the ompl wheel has no AIT*)
+
+# MotionBenchMaker's Franka Panda problems (not from the paper; docs/motionbenchmaker.md):
+# `snakemake --cores 2 mbm`, nothing of it in the default target. Each scenario is a motion
+# setting ``mbm/{scenario}`` of the panda_mbm domain (the study's first seed), built by the
+# motion study's rules: its problems come from the scenario's split (library candidates,
+# training problems, the rest for testing; invalid problems left out), and a problem selects
+# within its own scenario's library.
+mbm:
+  scenarios: [table_pick, table_under_pick, box, bookshelf_small, bookshelf_tall, bookshelf_thin, cage]
+  split: {library: 40, train: 30}           # parts of each scenario's valid problems
+  pools: {library: 12, library_candidates: 24, train: 30, test: 29}
+  edges_per_problem: 6
+  planning:                 # on the exact check and the certified motion check; RRTConnect
+    planner: rrtconnect     # to its first solution, then shortcut (docs/motionbenchmaker.md,
+    termination: time       # "Planning the library": why not PRM*)
+    time_limit_s: 10.0      # the cap
+    n_vertices: 1500        # unused by rrtconnect
+    simplify: true
+    shards: 4
+  adapt:                    # the paper's rounds; e = 1/32 rad is VAMP's motion resolution
+    resolution: 0.03125
+    sigma_deg: 5.0
+    taper: 20
+    merge_gap: 20
+    max_rounds: 100
+    length_cap: 4.0
+    time_limit_s: null
+    n_trials: 10
+    shards: 4
+  grid: {shape: [5, 5, 4], low: [-0.8, -0.8, 0.0], high: [0.8, 0.8, 1.2]}

@@ -236,6 +236,36 @@ def test_the_shipped_difficulty_levels_pass_and_validate_against_the_schema():
     assert set(FULL["difficulty"]["levels"]) >= {"paper"}
 
 
+@pytest.mark.parametrize(
+    ("change", "match"),
+    [
+        (lambda b: b["split"].update(library=60, train=40), "mbm.split: split sizes library=60"),
+        (lambda b: b["pools"].update(test=30), "mbm.pools.test \\(30\\) exceeds .* table_pick"),
+        (lambda b: b["pools"].update(library_candidates=41), "mbm.pools.library_candidates"),
+        (lambda b: b["pools"].update(train=31), "mbm.pools.train \\(31\\)"),
+        (lambda b: b["pools"].update(library=30), "mbm.pools.library \\(30\\) exceeds"),
+        (lambda b: b.update(edges_per_problem=13), "mbm.edges_per_problem \\(13\\)"),
+        (
+            lambda b: b["planning"].update(termination="vertices"),
+            "mbm.planning.termination: rrtconnect stops at its first solution",
+        ),
+    ],
+)
+def test_motionbenchmaker_pools_that_do_not_fit_the_split_are_named(change, match):
+    cfg = copy.deepcopy(FULL)
+    change(cfg["mbm"])
+    with pytest.raises(ConfigError, match=match):
+        check_config(cfg)
+
+
+def test_the_test_pool_fits_a_scenario_without_invalid_problems():
+    cfg = copy.deepcopy(FULL)
+    cfg["mbm"]["scenarios"] = ["box", "cage"]
+    cfg["mbm"]["pools"]["test"] = 30  # 100 valid problems: 40 / 30 / 30
+    check_config(cfg)
+    jsonschema.validate(cfg, SCHEMA)
+
+
 # --------------------------------------------------------------------------- bad configs
 
 

@@ -180,6 +180,8 @@ def check_config(config: dict) -> None:
         check_motion_sweeps(config.get("motion_sweeps") or {}, motion, config.get("sweeps") or {})
     if config.get("difficulty") and motion:
         check_difficulty(config["difficulty"], motion)
+    if config.get("mbm"):
+        check_mbm(config["mbm"])
     syn = config.get("synthetic")
     if syn:
         defined = set(syn["datasets"])
@@ -190,6 +192,44 @@ def check_config(config: dict) -> None:
                         f"synthetic.tables.{table}: unknown dataset {name!r}; "
                         f"defined in synthetic.datasets: {', '.join(sorted(defined))}"
                     )
+
+
+def check_mbm(mbm: dict) -> None:
+    """Raise :class:`ConfigError` for MotionBenchMaker settings the study cannot run.
+
+    Every scenario's split must leave test problems, and the pools must fit its parts: the
+    library candidates within the library part, the training and test pools within theirs.
+
+    Parameters
+    ----------
+    mbm : dict
+        The ``mbm`` section, valid against the schema.
+    """
+    from primsel.motion.panda.splits import part_sizes
+
+    check_planning(mbm["planning"], "mbm.planning")
+    split, pools = mbm["split"], mbm["pools"]
+    if pools["library"] > pools["library_candidates"]:
+        raise ConfigError(
+            f"mbm.pools.library ({pools['library']}) exceeds mbm.pools.library_candidates "
+            f"({pools['library_candidates']})"
+        )
+    if mbm["edges_per_problem"] > pools["library"]:
+        raise ConfigError(
+            f"mbm.edges_per_problem ({mbm['edges_per_problem']}) exceeds mbm.pools.library "
+            f"({pools['library']})"
+        )
+    for scenario in mbm["scenarios"]:
+        try:
+            parts = part_sizes(scenario, split["library"], split["train"])
+        except ValueError as err:
+            raise ConfigError(f"mbm.split: {err}") from None
+        for pool, part in (("library_candidates", "library"), ("train", "train"), ("test", "test")):
+            if pools[pool] > parts[part]:
+                raise ConfigError(
+                    f"mbm.pools.{pool} ({pools[pool]}) exceeds the {part} part of {scenario} "
+                    f"({parts[part]} problems by mbm.split)"
+                )
 
 
 def check_difficulty(difficulty: dict, motion: dict) -> None:
@@ -293,6 +333,24 @@ def describe_schema_errors(config: dict, schema: dict) -> str:
     return "invalid config (workflow/schemas/config.schema.yaml):\n" + "\n".join(lines)
 
 
+def check_planning(planning: dict, key: str) -> None:
+    """Raise :class:`ConfigError` for a planner and termination that do not go together.
+
+    Parameters
+    ----------
+    planning : dict
+        A ``planning`` section, valid against the schema.
+    key : str
+        Its place in the config, for the message (e.g. ``"mbm.planning"``).
+    """
+    planner = planning.get("planner", "prmstar")
+    if planner == "rrtconnect" and planning["termination"] != "time":
+        raise ConfigError(
+            f"{key}.termination: rrtconnect stops at its first solution; use time "
+            f"(time_limit_s is its cap), not {planning['termination']!r}"
+        )
+
+
 def check_motion(m: dict) -> None:
     """Raise :class:`ConfigError` for inconsistent ``motion`` settings.
 
@@ -301,6 +359,7 @@ def check_motion(m: dict) -> None:
     m : dict
         The ``motion`` section, already valid against the schema.
     """
+    check_planning(m["planning"], "motion.planning")
     pools, probs = m["pools"], m["problems"]
     for name, params in (m.get("baselines") or {}).items():
         check_selector_params(f"motion.baselines.{name}", name, params)

@@ -1,9 +1,10 @@
 """Every setting of the motion study, resolved from the config and named by content keys.
 
 The motion study runs in several settings: the main study's seeds, each difficulty level,
-each cell of an adaptation sweep (``motion_sweeps``) and each library size
-(``motion.scaling``). Each is resolved here into the parameters its jobs read, stage by
-stage, and every stage gets a key derived from what its outputs depend on:
+each cell of an adaptation sweep (``motion_sweeps``), each library size
+(``motion.scaling``) and each MotionBenchMaker scenario (``mbm``). Each is resolved here
+into the parameters its jobs read, stage by stage, and every stage gets a key derived from
+what its outputs depend on:
 
 ``problems``
     the domain (robot and problem distribution), the pool sizes and the seed;
@@ -142,9 +143,9 @@ def named_settings(config: Mapping, sweep_cells: Mapping | None = None) -> dict[
     Returns
     -------
     dict
-        Names ``motion/seed{s}``, ``sweeps/{sweep}/{cell}``, ``sweeps/library_size/size~{s}``
-        and ``difficulty/{level}``, in this order (the main study first: a shared stage
-        takes the parameters of the first setting that has it).
+        Names ``motion/seed{s}``, ``sweeps/{sweep}/{cell}``, ``sweeps/library_size/size~{s}``,
+        ``difficulty/{level}`` and ``mbm/{scenario}``, in this order (the main study first:
+        a shared stage takes the parameters of the first setting that has it).
     """
     motion = config["motion"]
     seeds = list(motion["seeds"])
@@ -194,7 +195,46 @@ def named_settings(config: Mapping, sweep_cells: Mapping | None = None) -> dict[
             own = {"motion": lm, "pools": pools, "n_pool": pools["library"]}
             own.update(distinct_paths=True, n_trials=difficulty["n_trials"])
         out[f"difficulty/{name}"] = _raw_setting(**own, seed=first, group=f"difficulty/{name}")
+    mbm = config.get("mbm") or {}
+    for scenario in mbm.get("scenarios", []):
+        out[f"mbm/{scenario}"] = _raw_setting(
+            mbm_motion(motion, mbm, scenario),
+            seed=first,
+            pools=mbm["pools"],
+            n_pool=mbm["pools"]["library"],
+            distinct_paths=True,
+            group=f"mbm/{scenario}",
+        )
     return out
+
+
+def mbm_motion(motion: Mapping, mbm: Mapping, scenario: str) -> dict:
+    """The ``motion`` section of a MotionBenchMaker scenario's setting.
+
+    Parameters
+    ----------
+    motion : mapping
+        The main study's ``motion`` section (what the scenario does not set).
+    mbm : mapping
+        The ``mbm`` section.
+    scenario : str
+        One of ``mbm.scenarios``.
+
+    Returns
+    -------
+    dict
+        ``motion`` with the panda_mbm domain of the scenario (split and feature grid), and
+        the ``mbm`` pools, planning, adaptation and edges per problem.
+    """
+    return {
+        **motion,
+        "domain": "panda_mbm",
+        "panda": {"scenario": scenario, "split": dict(mbm["split"]), "grid": dict(mbm["grid"])},
+        "pools": dict(mbm["pools"]),
+        "planning": dict(mbm["planning"]),
+        "adapt": dict(mbm["adapt"]),
+        "edges_per_problem": int(mbm["edges_per_problem"]),
+    }
 
 
 def _test_blocks(raw: Mapping[str, dict], keys: Mapping[str, dict]) -> dict[str, list]:

@@ -365,3 +365,16 @@ def difficulty_targets():
         "results/difficulty/summary.md",
         "results/difficulty/difficulty.png",
     ]
+
+
+# The MotionBenchMaker study (mbm.smk): one setting per scenario, the first motion seed.
+MBM = config.get("mbm") or {"scenarios": []}
+MBM_SCENARIOS = list(MBM["scenarios"])
+
+
+def mbm_targets():
+    return [
+        "results/motion/settings.md",
+        "results/mbm/table.csv",
+        "results/mbm/summary.md",
+    ]

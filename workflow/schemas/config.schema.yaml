@@ -150,6 +150,38 @@ properties:
           type: array
           minItems: 1
           items: {$ref: "#/$defs/selector_name"}
+  mbm:
+    type: object
+    additionalProperties: false
+    required: [scenarios, split, pools, edges_per_problem, planning, adapt, grid]
+    description: "MotionBenchMaker's Franka Panda problems (not from the paper): snakemake mbm"
+    properties:
+      scenarios:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [table_pick, table_under_pick, box, bookshelf_small, bookshelf_tall, bookshelf_thin, cage]}
+      split:
+        type: object
+        additionalProperties: false
+        required: [library, train]
+        description: "sizes of the first two parts of each scenario's valid problems (library candidates, training problems); the test part has the rest"
+        properties:
+          library: {type: integer, minimum: 2}
+          train: {$ref: "#/$defs/positive_int"}
+      pools: {$ref: "#/properties/motion/properties/pools"}
+      edges_per_problem: {$ref: "#/$defs/positive_int"}
+      planning: {$ref: "#/properties/motion/properties/planning"}
+      adapt: {$ref: "#/properties/motion/properties/adapt"}
+      grid:
+        type: object
+        additionalProperties: false
+        required: [shape, low, high]
+        description: "the feature grid: vertices per axis and the box they span (m, about the robot's base)"
+        properties:
+          shape: {type: array, minItems: 3, maxItems: 3, items: {type: integer, minimum: 2}}
+          low: {type: array, minItems: 3, maxItems: 3, items: {type: number}}
+          high: {type: array, minItems: 3, maxItems: 3, items: {type: number}}
   difficulty:
     type: object
     additionalProperties: false
@@ -270,6 +302,7 @@ properties:
         additionalProperties: false
         required: [termination, time_limit_s, n_vertices, simplify, shards]
         properties:
+          planner: {type: string, enum: [prmstar, rrtconnect], description: "optional, prmstar when absent (the paper's); rrtconnect runs to its first solution (termination time, time_limit_s its cap)"}
           termination: {type: string, enum: [time, vertices]}
           time_limit_s: {type: number, exclusiveMinimum: 0}
           n_vertices: {type: integer, minimum: 3}

@@ -157,7 +157,8 @@ def plan_shard(
     seed : int
         The study's seed; candidate i is planned with ``derive_seed(seed, "plan", i)``.
     planning_cfg : dict
-        ``termination``, ``time_limit_s``, ``n_vertices``, ``simplify``.
+        ``termination``, ``time_limit_s``, ``n_vertices``, ``simplify`` and optionally
+        ``planner`` (default ``"prmstar"``; ``"rrtconnect"`` with ``termination: time``).
     resolution : float
         Resolution e of the motion checks and the verification.
 
@@ -181,6 +182,7 @@ def plan_shard(
             n_vertices=planning_cfg["n_vertices"],
             resolution=resolution,
             simplify=planning_cfg["simplify"],
+            planner=planning_cfg.get("planner", "prmstar"),
         )
         results.append(res)
         log.info(

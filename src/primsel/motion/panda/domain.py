@@ -39,7 +39,7 @@ from primsel.motion.adaptation.seam import LoopRobot
 from primsel.motion.panda import features as panda_features
 from primsel.motion.panda import packing, splits
 from primsel.motion.panda.certify import motion_certified, path_certified
-from primsel.motion.panda.checks import config_collides
+from primsel.motion.panda.checks import config_collides, motion_sampled_collides
 from primsel.motion.panda.loop_robot import panda_robot
 from primsel.motion.panda.robot import READY, PandaModel, panda_model
 from primsel.motion.panda.scenes import (
@@ -63,6 +63,9 @@ ADAPT_KEYS = (
     "length_cap",
     "time_limit_s",
 )
+
+#: Samples per unit of joint-space distance of the planner's quick rejection of a motion.
+PRECHECK_PER_UNIT = 8.0
 
 #: Default split sizes: 40 library candidates, 30 training problems, the rest for testing.
 DEFAULT_SPLIT = {"library": 40, "train": 30}
@@ -210,7 +213,12 @@ class PandaDomain:
             return inside and not config_collides(kernel, scene, q)
 
         def motion_free(s1, s2):
-            return bool(motion_certified(kernel, scene, as_q(s1), as_q(s2)))
+            a, b = as_q(s1), as_q(s2)
+            # a sampled contact rejects at once (sound: the motion does collide); only a
+            # motion whose samples are free pays for the certificate
+            if motion_sampled_collides(kernel, scene, a, b, PRECHECK_PER_UNIT):
+                return False
+            return bool(motion_certified(kernel, scene, a, b))
 
         return state_free, motion_free
 
