@@ -97,7 +97,12 @@ def test_grid_features_are_the_distances_to_the_nearest_obstacle_then_the_goal(d
 
 def test_packed_problems_unpack_to_the_same_scenes(domain):
     problems = domain.sample_many(0, "test", range(4))
-    back = domain.unpack_problems(domain.pack_problems(problems))
+    packed = domain.pack_problems(problems)
+    assert all(a.shape[0] == 4 for a in packed.values())  # the study slices pools by row
+    # the leading rows are the leading problems (how the study cuts a library to size)
+    head = domain.unpack_problems({k: a[:2] for k, a in packed.items()})
+    assert [p.index for p in head] == [p.index for p in problems[:2]]
+    back = domain.unpack_problems(packed)
     kernel = panda_model().kernel()
     g = np.random.default_rng(2)
     Q = g.uniform(panda_model().lower, panda_model().upper, size=(40, 7))
