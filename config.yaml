@@ -303,8 +303,9 @@ mbm:
   edges_per_problem: 6
   planning:                 # on the exact check and the certified motion check; RRTConnect
     planner: rrtconnect     # to its first solution, then shortcut (docs/motionbenchmaker.md,
-    termination: time       # "Planning the library": why not PRM*)
-    time_limit_s: 10.0      # the cap
+    termination: checks     # "Planning the library": why not PRM*); capped by its motion
+    n_checks: 200000        # checks, not by time, so the library is the same on any load
+    time_limit_s: 10.0      # unused by termination checks
     n_vertices: 1500        # unused by rrtconnect
     simplify: true
     shards: 4

@@ -249,6 +249,8 @@ def test_the_shipped_difficulty_levels_pass_and_validate_against_the_schema():
             lambda b: b["planning"].update(termination="vertices"),
             "mbm.planning.termination: rrtconnect stops at its first solution",
         ),
+        (lambda b: b["planning"].pop("n_checks"), "mbm.planning.n_checks: termination checks"),
+        (lambda b: b["planning"].pop("planner"), "checks caps rrtconnect; set mbm.planning"),
     ],
 )
 def test_motionbenchmaker_pools_that_do_not_fit_the_split_are_named(change, match):

@@ -343,12 +343,16 @@ def check_planning(planning: dict, key: str) -> None:
     key : str
         Its place in the config, for the message (e.g. ``"mbm.planning"``).
     """
-    planner = planning.get("planner", "prmstar")
-    if planner == "rrtconnect" and planning["termination"] != "time":
+    planner, termination = planning.get("planner", "prmstar"), planning["termination"]
+    if planner == "rrtconnect" and termination not in ("time", "checks"):
         raise ConfigError(
-            f"{key}.termination: rrtconnect stops at its first solution; use time "
-            f"(time_limit_s is its cap), not {planning['termination']!r}"
+            f"{key}.termination: rrtconnect stops at its first solution; use checks "
+            f"(n_checks motion checks its cap) or time (time_limit_s), not {termination!r}"
         )
+    if termination == "checks" and planner != "rrtconnect":
+        raise ConfigError(f"{key}.termination: checks caps rrtconnect; set {key}.planner")
+    if termination == "checks" and "n_checks" not in planning:
+        raise ConfigError(f"{key}.n_checks: termination checks needs its cap")
 
 
 def check_motion(m: dict) -> None:

@@ -76,6 +76,6 @@ mbm:
   split: {library: 40, train: 30}
   pools: {library: 3, library_candidates: 5, train: 6, test: 5}
   edges_per_problem: 3
-  planning: {planner: rrtconnect, termination: time, n_vertices: 300, time_limit_s: 10.0, simplify: true, shards: 1}
+  planning: {planner: rrtconnect, termination: checks, n_checks: 200000, n_vertices: 300, time_limit_s: 10.0, simplify: true, shards: 1}
   adapt: {resolution: 0.03125, sigma_deg: 5.0, taper: 20, merge_gap: 20, max_rounds: 30, length_cap: 4.0, time_limit_s: null, n_trials: 3, shards: 1}
   grid: {shape: [3, 3, 2], low: [-0.8, -0.8, 0.0], high: [0.8, 0.8, 1.2]}

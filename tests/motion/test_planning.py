@@ -185,3 +185,18 @@ def test_simplify_path_never_lengthens_and_refuses_an_invalid_path(arm, blocking
         r = plan(blocking_problem, arm, seed=seed, termination="vertices", n_vertices=200)
         short, length = simplify_path(r.path, blocking_problem, arm, seed=seed)
         assert length <= r.cost
+
+
+def test_rrtconnect_capped_by_motion_checks_is_repeatable_and_the_cap_binds(arm, blocking_problem):
+    a = plan(blocking_problem, arm, seed=3, planner="rrtconnect", termination="checks")
+    b = plan(blocking_problem, arm, seed=3, planner="rrtconnect", termination="checks")
+    assert a.solved and np.array_equal(a.path, b.path)
+    # the time-capped run of the same seed finds the same path when the cap is not reached
+    c = plan(blocking_problem, arm, seed=3, planner="rrtconnect", termination="time")
+    np.testing.assert_array_equal(a.path, c.path)
+    capped = plan(
+        blocking_problem, arm, seed=3, planner="rrtconnect", termination="checks", n_checks=1
+    )
+    assert not capped.solved and capped.status == "unsolved"
+    with pytest.raises(ValueError, match="caps RRTConnect"):
+        plan(blocking_problem, arm, planner="prmstar", termination="checks")

@@ -302,8 +302,9 @@ properties:
         additionalProperties: false
         required: [termination, time_limit_s, n_vertices, simplify, shards]
         properties:
-          planner: {type: string, enum: [prmstar, rrtconnect], description: "optional, prmstar when absent (the paper's); rrtconnect runs to its first solution (termination time, time_limit_s its cap)"}
-          termination: {type: string, enum: [time, vertices]}
+          planner: {type: string, enum: [prmstar, rrtconnect], description: "optional, prmstar when absent (the paper's); rrtconnect runs to its first solution (termination time: time_limit_s its cap; checks: n_checks motion checks its cap, repeatable on any load)"}
+          termination: {type: string, enum: [time, vertices, checks]}
+          n_checks: {type: integer, minimum: 1, description: "the cap of termination checks (rrtconnect)"}
           time_limit_s: {type: number, exclusiveMinimum: 0}
           n_vertices: {type: integer, minimum: 3}
           simplify: {type: boolean}

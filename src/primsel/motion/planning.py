@@ -20,6 +20,10 @@ Facts about the ``ompl`` 2.0.1 wheel (nanobind bindings) that shape this module:
   it as "approximate" with goal difference 0 because its solution-checking thread never runs
   under an always-terminating condition; we accept it only when it reaches the goal exactly).
   That mode is exactly repeatable; ``termination='time'`` (the paper's) is not.
+* ``termination='checks'`` (RRTConnect only, not from the paper) caps the motion checks
+  instead of the time: a counter of the motion validator's calls is the termination
+  condition, evaluated by RRTConnect in the calling thread between its iterations, so the
+  outcome (solved or not, and the path) is the same on any machine load.
 * ``termination='cost'`` (not from the paper) sets the path-length objective's cost threshold
   and calls ``solve(time_limit_s)``: PRM*'s solution-checking thread returns as soon as a
   roadmap path satisfies the objective, BIT* and AIT* leave their loop likewise, so
@@ -280,15 +284,25 @@ def _first_valid(candidates, space: PlanningSpace, problem, res: float, start_q,
 # --------------------------------------------------------------------------- planning
 
 
-def _check_plan_args(planner, termination, time_limit_s, n_vertices, cost_threshold, resolution):
+def _check_plan_args(
+    planner, termination, time_limit_s, n_vertices, cost_threshold, resolution, n_checks
+):
     if planner not in ALL_PLANNERS:
         raise ValueError(f"planner must be one of {ALL_PLANNERS}, got {planner!r}")
     if planner not in available_planners():
         raise ValueError(f"planner {planner!r} is not in the installed OMPL wheel")
-    if termination not in ("time", "vertices", "cost"):
-        raise ValueError(f"termination must be 'time', 'vertices' or 'cost', got {termination!r}")
-    if planner == "rrtconnect" and termination != "time":
-        raise ValueError("rrtconnect stops at its first solution: use termination='time'")
+    if termination not in ("time", "vertices", "cost", "checks"):
+        raise ValueError(
+            f"termination must be 'time', 'vertices', 'cost' or 'checks', got {termination!r}"
+        )
+    if planner == "rrtconnect" and termination not in ("time", "checks"):
+        raise ValueError(
+            "rrtconnect stops at its first solution: use termination='time' or 'checks'"
+        )
+    if termination == "checks" and planner != "rrtconnect":
+        raise ValueError("termination='checks' caps RRTConnect's search: use 'rrtconnect'")
+    if termination == "checks" and not n_checks >= 1:
+        raise ValueError(f"n_checks must be >= 1, got {n_checks}")
     if termination == "vertices" and planner != "prmstar":
         raise ValueError("termination='vertices' grows PRM*'s roadmap: use planner='prmstar'")
     if termination in ("time", "cost") and not time_limit_s > 0:
@@ -317,6 +331,7 @@ def plan(
     simplify: bool = True,
     planner: str = "prmstar",
     cost_threshold: float | None = None,
+    n_checks: int = 100_000,
 ) -> PlanResult:
     """Plan start -> goal for ``problem`` with PRM* (or RRTConnect, BIT*, AIT*); numpy-only.
 
@@ -329,14 +344,15 @@ def plan(
         :class:`~primsel.motion.arm.Arm`.
     seed : int
         OMPL seed (``RNG.setSeed(seed % (2^31 - 1) + 1)`` before the planner exists).
-    termination : {"time", "vertices", "cost"}
+    termination : {"time", "vertices", "cost", "checks"}
         ``"time"`` runs ``solve(time_limit_s)`` (the paper's 1 s cutoff; PRM* keeps
         improving until the limit). ``"vertices"`` (PRM* only) grows the roadmap to exactly
         ``n_vertices`` vertices (start and goal included): same seed, same path, on any
         machine load. ``"cost"`` (PRM*, BIT*, AIT*) sets the path-length objective's cost
         threshold to ``cost_threshold`` and runs ``solve(time_limit_s)``, which returns at
         the first solution no longer than the threshold, or at the cap with the best
-        solution found (``threshold_reached`` False).
+        solution found (``threshold_reached`` False). ``"checks"`` (RRTConnect) runs to
+        the first solution or ``n_checks`` motion checks, whichever comes first.
     time_limit_s : float
         Planning time (``"time"``; for RRTConnect a cap) or the cap of ``"cost"``.
     n_vertices : int
@@ -352,6 +368,8 @@ def plan(
         ``time_limit_s``) with the same checking, simplification and verification; its
         ``vertices`` is the number of states on the unsimplified path, as for BIT* and
         AIT* (only those of :func:`available_planners`).
+    n_checks : int
+        The cap of ``"checks"``: motion checks RRTConnect may make (>= 1).
     cost_threshold : float, optional
         The path length c of ``"cost"``: the planner's *unsimplified* solution is compared
         with it (the only cost OMPL's termination sees), as a path no longer than c
@@ -369,18 +387,29 @@ def plan(
     ------
     ValueError
         For an unknown ``planner``, one not in the installed wheel, an unknown
-        ``termination`` or one the planner does not support (RRTConnect: ``"time"`` only;
-        ``"vertices"``: PRM* only), a non-positive ``time_limit_s`` (``"time"``,
+        ``termination`` or one the planner does not support (RRTConnect: ``"time"`` or
+        ``"checks"``; ``"vertices"``: PRM* only; ``"checks"``: RRTConnect only),
+        ``n_checks < 1`` (``"checks"``), a non-positive ``time_limit_s`` (``"time"``,
         ``"cost"``), ``n_vertices < 3`` (``"vertices"``), a missing, non-finite or
         non-positive ``cost_threshold`` (``"cost"``) or a non-positive ``resolution``.
     """
     import ompl.base as ob
     import ompl.geometric as og
 
-    _check_plan_args(planner, termination, time_limit_s, n_vertices, cost_threshold, resolution)
+    _check_plan_args(
+        planner, termination, time_limit_s, n_vertices, cost_threshold, resolution, n_checks
+    )
     dim = int(space.state_dim)
     res = float(resolution)
     state_free, motion_free = space.checkers(problem, res)
+    made = [0]  # motion checks, the cap of termination="checks"
+    if termination == "checks":
+        checked = motion_free
+
+        def motion_free(s1, s2):
+            made[0] += 1
+            return checked(s1, s2)
+
     start_q, goal_q = (np.asarray(q, dtype=np.float64) for q in space.endpoints(problem))
     if not state_free(start_q) or not state_free(goal_q):
         return PlanResult(None, math.nan, 0, 0.0, False, False, False, "invalid start or goal")
@@ -408,6 +437,10 @@ def plan(
         )
         ompl_planner.solve(ob.plannerAlwaysTerminatingCondition())  # extracts the best path
         solved = bool(pdef.hasSolution()) and pdef.getSolutionDifference() == 0.0
+    elif termination == "checks":
+        cap = int(n_checks)
+        ompl_planner.solve(ob.PlannerTerminationCondition(lambda: made[0] >= cap))
+        solved = bool(pdef.hasExactSolution())
     else:
         ompl_planner.solve(float(time_limit_s))
         solved = bool(pdef.hasExactSolution())

@@ -158,7 +158,8 @@ def plan_shard(
         The study's seed; candidate i is planned with ``derive_seed(seed, "plan", i)``.
     planning_cfg : dict
         ``termination``, ``time_limit_s``, ``n_vertices``, ``simplify`` and optionally
-        ``planner`` (default ``"prmstar"``; ``"rrtconnect"`` with ``termination: time``).
+        ``planner`` (default ``"prmstar"``; ``"rrtconnect"`` with ``termination`` time
+        or checks) and ``n_checks`` (the cap of checks).
     resolution : float
         Resolution e of the motion checks and the verification.
 
@@ -183,6 +184,7 @@ def plan_shard(
             resolution=resolution,
             simplify=planning_cfg["simplify"],
             planner=planning_cfg.get("planner", "prmstar"),
+            n_checks=planning_cfg.get("n_checks", 100_000),
         )
         results.append(res)
         log.info(
