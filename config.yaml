@@ -320,3 +320,9 @@ mbm:
     n_trials: 10
     shards: 4
   grid: {shape: [5, 5, 4], low: [-0.8, -0.8, 0.0], high: [0.8, 0.8, 1.2]}
+  online:                   # per scenario, on its first n_problems test problems: as the
+    n_problems: 20          # difficulty study's (docs/difficulty.md), the best learned metric
+    plan_time_s: 1.0        # and the best cost predictor, select -> adapt once -> fallback,
+    rrtconnect_cap_s: 10.0  # and the planners from scratch
+    cost_cap_s: 3.0
+    equal_length_planners: [prmstar, bitstar]

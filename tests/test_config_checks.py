@@ -251,6 +251,11 @@ def test_the_shipped_difficulty_levels_pass_and_validate_against_the_schema():
         ),
         (lambda b: b["planning"].pop("n_checks"), "mbm.planning.n_checks: termination checks"),
         (lambda b: b["planning"].pop("planner"), "checks caps rrtconnect; set mbm.planning"),
+        (lambda b: b["online"].update(n_problems=30), "mbm.online.n_problems \\(30\\)"),
+        (
+            lambda b: b["online"].update(equal_length_planners=["bitstar"]),
+            "mbm.online.equal_length_planners must include prmstar",
+        ),
     ],
 )
 def test_motionbenchmaker_pools_that_do_not_fit_the_split_are_named(change, match):

@@ -208,7 +208,13 @@ def check_mbm(mbm: dict) -> None:
     from primsel.motion.panda.splits import part_sizes
 
     check_planning(mbm["planning"], "mbm.planning")
+    _check_equal_length_planners(mbm["online"]["equal_length_planners"], "mbm.online")
     split, pools = mbm["split"], mbm["pools"]
+    if mbm["online"]["n_problems"] > pools["test"]:
+        raise ConfigError(
+            f"mbm.online.n_problems ({mbm['online']['n_problems']}) exceeds mbm.pools.test "
+            f"({pools['test']})"
+        )
     if pools["library"] > pools["library_candidates"]:
         raise ConfigError(
             f"mbm.pools.library ({pools['library']}) exceeds mbm.pools.library_candidates "
@@ -272,11 +278,11 @@ def check_difficulty(difficulty: dict, motion: dict) -> None:
             _check_main_study_level(name, level, motion)
 
 
-def _check_equal_length_planners(planners: list) -> None:
+def _check_equal_length_planners(planners: list, section: str = "difficulty.online") -> None:
     """PRM* (the picture's line) and only planners the installed OMPL wheel has."""
     from primsel.motion.planning import available_planners
 
-    key = "difficulty.online.equal_length_planners"
+    key = f"{section}.equal_length_planners"
     if "prmstar" not in planners:
         raise ConfigError(f"{key} must include prmstar (the picture's line), got {planners}")
     missing = [name for name in planners if name not in available_planners()]

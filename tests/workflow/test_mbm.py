@@ -50,16 +50,16 @@ def test_the_default_target_builds_nothing_of_the_mbm_study(study):
     assert not [w for _, w in default_jobs if any(k in w for k in own)]
 
 
-def test_the_table_has_every_selector_of_every_scenario_with_its_interval(study):
+def test_every_selector_of_every_scenario_has_its_loss_and_interval(study):
     work, _ = study
-    table = pd.read_csv(work / "results" / "mbm" / "table.csv")
-    assert list(dict.fromkeys(table["scenario"])) == SCENARIOS
+    losses = pd.read_csv(work / "results" / "mbm" / "losses.csv")
+    assert list(dict.fromkeys(losses["scenario"])) == SCENARIOS
     fitted = {*TINY["learners"], *TINY["predictors"], "nca_global"}
-    for _, rows in table.groupby("scenario"):
+    for _, rows in losses.groupby("scenario"):
         # the collision-count selectors count the planar arm's collisions: left out
         assert set(rows["method"]) == fitted
-    assert (table["test_loss_lo"] <= table["test_loss"] + 1e-12).all()
-    assert (table["test_loss"] <= table["test_loss_hi"] + 1e-12).all()
+    assert (losses["test_loss_lo"] <= losses["test_loss"] + 1e-12).all()
+    assert (losses["test_loss"] <= losses["test_loss_hi"] + 1e-12).all()
     summary = (work / "results" / "mbm" / "summary.md").read_text()
     assert all(f"**{s}**" in summary for s in SCENARIOS)
     scenarios = pd.read_csv(work / "results" / "mbm" / "scenarios.csv")
@@ -67,9 +67,34 @@ def test_the_table_has_every_selector_of_every_scenario_with_its_interval(study)
     assert (scenarios["library_size"] == TINY["mbm"]["pools"]["library"]).all()
 
 
+def test_the_online_comparison_of_every_scenario(study):
+    work, _ = study
+    table = pd.read_csv(work / "results" / "mbm" / "table.csv")
+    n = TINY["mbm"]["online"]["n_problems"]
+    for scenario in SCENARIOS:
+        rows = table[table["scenario"] == scenario].set_index("method")
+        assert {"rrtconnect", "prmstar", "prmstar_equal_length"} <= set(rows.index)
+        pipelines = rows[rows["role"].isin(["metric", "predictor"])]
+        assert len(pipelines) == 4 and (pipelines["n_problems"] == n).all()
+        assert (pipelines["test_loss_lo"] <= pipelines["test_loss"] + 1e-12).all()
+        timed = rows[rows["mean_s"].notna()]  # a planner run to a length no pipeline reached: none
+        assert "rrtconnect" in timed.index and (timed["mean_s_lo"] <= timed["mean_s"] + 1e-12).all()
+    speedups = pd.read_csv(work / "results" / "mbm" / "speedups.csv")
+    first = speedups[(speedups["comparison"] == "first_solution") & (speedups["problems"] == "all")]
+    assert set(first["scenario"]) == set(SCENARIOS) and (first["reference"] == "rrtconnect").all()
+    planners = pd.read_csv(work / "results" / "mbm" / "planners.csv")
+    measured = planners[planners["source"] == "measured here"]
+    assert list(measured["scenario"]) == SCENARIOS
+    assert (measured["ns_per_check"] > 0).all() and (measured["adapt_attempt_s"] > 0).all()
+    vamp = planners[planners["source"].str.startswith("published")]
+    assert len(vamp) == 1 and vamp["rrtconnect_median_s"].iloc[0] == pytest.approx(35e-6)
+    for ext in ("png", "pdf"):
+        assert (work / "results" / "mbm" / f"mbm.{ext}").stat().st_size > 1000
+
+
 def test_the_euclidean_row_recomputed_from_the_saved_arrays(study):
     work, _ = study
-    table = pd.read_csv(work / "results" / "mbm" / "table.csv").set_index(["scenario", "method"])
+    table = pd.read_csv(work / "results" / "mbm" / "losses.csv").set_index(["scenario", "method"])
     for scenario in SCENARIOS:
         d = load(data_of(work, scenario) / "data.npz")
         dist = np.linalg.norm(d["test_X"][:, None, :] - d["primitives"][None], axis=2)

@@ -370,6 +370,16 @@ def difficulty_targets():
 # The MotionBenchMaker study (mbm.smk): one setting per scenario, the first motion seed.
 MBM = config.get("mbm") or {"scenarios": []}
 MBM_SCENARIOS = list(MBM["scenarios"])
+MBM_DIR = "results/mbm/{scenario}"
+
+
+def mbm_file(stage, name):
+    """A scenario's stage file ``name``, as an input function."""
+    return lambda wc: setting_file(f"mbm/{wc.scenario}", stage, name)
+
+
+def mbm_robot(wildcards):
+    return STAGE["data"][SETTINGS[f"mbm/{wildcards.scenario}"]["data"]]["domain"]
 
 
 def mbm_targets():
@@ -377,4 +387,5 @@ def mbm_targets():
         "results/motion/settings.md",
         "results/mbm/table.csv",
         "results/mbm/summary.md",
+        "results/mbm/mbm.png",
     ]

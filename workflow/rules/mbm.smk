@@ -1,8 +1,13 @@
 # Stage: MotionBenchMaker's Franka Panda problems (not from the paper),
 # `snakemake --cores 2 mbm`. Each scenario is a motion setting (common.smk: mbm/{scenario},
 # the study's first seed) of the panda_mbm domain, built by the motion study's rules
-# (motion.smk). Here: the study's tables and summary, results/mbm/. Nothing here is part
-# of the default target.
+# (motion.smk). Here: each scenario's online comparison, results/mbm/{scenario}/, and the
+# study's tables, figure and summary, results/mbm/. Nothing here is part of the default
+# target.
+
+
+wildcard_constraints:
+    scenario="[a-z][a-z_]*",
 
 
 rule mbm_table:
@@ -19,11 +24,28 @@ rule mbm_table:
             setting_file(f"mbm/{s}", "data", "costs_summary.json")
             for s in MBM_SCENARIOS
         ],
-        code=pkg("mbm.tables", "report.mbm"),
+        costs_timing=[
+            setting_file(f"mbm/{s}", "data", "costs_timing.json")
+            for s in MBM_SCENARIOS
+        ],
+        methods=expand(f"{MBM_DIR}/online_methods.csv", scenario=MBM_SCENARIOS),
+        speedups=expand(f"{MBM_DIR}/online_speedups.csv", scenario=MBM_SCENARIOS),
+        planners=expand(f"{MBM_DIR}/planners.json", scenario=MBM_SCENARIOS),
+        roles=expand(f"{MBM_DIR}/online_roles.json", scenario=MBM_SCENARIOS),
+        code=pkg("mbm.tables", "report.mbm", "report.plots"),
     output:
         csv="results/mbm/table.csv",
+        losses="results/mbm/losses.csv",
         scenarios="results/mbm/scenarios.csv",
+        speedups="results/mbm/speedups.csv",
+        planners="results/mbm/planners.csv",
         md="results/mbm/summary.md",
+        png=report(
+            "results/mbm/mbm.png",
+            caption="../report/mbm.rst",
+            category="MotionBenchMaker",
+        ),
+        pdf="results/mbm/mbm.pdf",
     log:
         "results/logs/mbm/table.log",
     benchmark:
@@ -41,3 +63,48 @@ rule mbm_table:
 rule mbm:
     input:
         mbm_targets(),
+
+
+rule mbm_online:
+    input:
+        data=mbm_file("data", "data.npz"),
+        baselines=mbm_file("data", "table3_baselines.csv"),
+        models=lambda wc: [mbm_file("data", f"{m}/model.npz")(wc) for m in FITTED],
+        code=learner_code(
+            *FITTED,
+            extra=(
+                "difficulty.levels",
+                "difficulty.online",
+                "online.study",
+                "motion.panda.domain",
+                *MOTION_CODE,
+            ),
+        ),
+    output:
+        runs=f"{MBM_DIR}/online.npz",
+        methods=f"{MBM_DIR}/online_methods.csv",
+        speedups=f"{MBM_DIR}/online_speedups.csv",
+        roles=f"{MBM_DIR}/online_roles.json",
+        planners=f"{MBM_DIR}/planners.json",
+    log:
+        "results/logs/mbm/{scenario}/online.log",
+    benchmark:
+        "results/benchmarks/mbm/{scenario}/online.tsv"
+    priority: 10
+    conda:
+        ENV_FILE
+    threads: 1
+    params:
+        domain=mbm_robot,
+        seed=DIFF_SEED,
+        learners=config["learners"],
+        fitted=FITTED,
+        online=MBM.get("online", {}),
+        adapt=lambda wc: STAGE["costs"][SETTINGS[f"mbm/{wc.scenario}"]["train"]][
+            "adapt"
+        ],
+        level=INTERVALS["level"],
+        n_resamples=INTERVALS["n_resamples"],
+        interval_seed=INTERVALS["seed"],
+    script:
+        "../scripts/mbm_online.py"

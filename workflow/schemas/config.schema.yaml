@@ -153,7 +153,7 @@ properties:
   mbm:
     type: object
     additionalProperties: false
-    required: [scenarios, split, pools, edges_per_problem, planning, adapt, grid]
+    required: [scenarios, split, pools, edges_per_problem, planning, adapt, grid, online]
     description: "MotionBenchMaker's Franka Panda problems (not from the paper): snakemake mbm"
     properties:
       scenarios:
@@ -173,6 +173,7 @@ properties:
       edges_per_problem: {$ref: "#/$defs/positive_int"}
       planning: {$ref: "#/properties/motion/properties/planning"}
       adapt: {$ref: "#/properties/motion/properties/adapt"}
+      online: {$ref: "#/properties/difficulty/properties/online"}
       grid:
         type: object
         additionalProperties: false

@@ -1,24 +1,52 @@
-"""The MotionBenchMaker study's tables and summary: every scenario's selectors and library."""
+"""The MotionBenchMaker study's tables, figure and summary: every scenario's selectors,
+library, online comparison and planners."""
 
 import pandas as pd
 
 from primsel.io import read_json, write_csv, write_text
-from primsel.mbm.tables import loss_table, scenario_row
+from primsel.mbm.tables import (
+    VAMP_PUBLISHED,
+    loss_table,
+    method_table,
+    planner_row,
+    scenario_row,
+)
 from primsel.report.mbm import mbm_markdown
+from primsel.report.plots import plot_difficulty
 from primsel.runtime import limit_threads, setup_logging
 
 log = setup_logging(snakemake.log[0])
 limit_threads(snakemake.threads)
 
 p, inp = snakemake.params, snakemake.input
-losses = loss_table({s: pd.read_csv(f) for s, f in zip(p.scenarios, inp.baselines, strict=True)})
+names = p.scenarios
+losses = loss_table({s: pd.read_csv(f) for s, f in zip(names, inp.baselines, strict=True)})
 scenarios = pd.DataFrame(
     [
         scenario_row(s, read_json(plan), read_json(costs))
-        for s, plan, costs in zip(p.scenarios, inp.planning, inp.costs, strict=True)
+        for s, plan, costs in zip(names, inp.planning, inp.costs, strict=True)
     ]
 )
-write_csv(snakemake.output.csv, losses)
-write_csv(snakemake.output.scenarios, scenarios)
-write_text(snakemake.output.md, mbm_markdown(losses, scenarios, p.level))
-log.info("\n%s\n%s", scenarios.to_string(), losses.to_string())
+methods = method_table(pd.concat([pd.read_csv(f) for f in inp.methods]), losses)
+speedups = pd.concat([pd.read_csv(f) for f in inp.speedups], ignore_index=True)
+roles = {s: read_json(f) for s, f in zip(names, inp.roles, strict=True)}
+planners = pd.DataFrame(
+    [
+        planner_row(s, read_json(plan), read_json(timing))
+        for s, plan, timing in zip(names, inp.planners, inp.costs_timing, strict=True)
+    ]
+    + [VAMP_PUBLISHED]
+)
+for out, df in (
+    (snakemake.output.csv, methods),
+    (snakemake.output.losses, losses),
+    (snakemake.output.scenarios, scenarios),
+    (snakemake.output.speedups, speedups),
+    (snakemake.output.planners, planners),
+):
+    write_csv(out, df)
+write_text(snakemake.output.md, mbm_markdown(losses, scenarios, p.level, speedups, roles, planners))
+plot_difficulty(
+    methods, losses, p.level, snakemake.output.png, snakemake.output.pdf, group="scenario"
+)
+log.info("\n%s\n%s\n%s", scenarios.to_string(), methods.to_string(), planners.to_string())

@@ -83,7 +83,8 @@ def planner_summary(rows: Sequence[Mapping]) -> dict:
     -------
     dict
         ``n_problems``; RRTConnect's ``rrtconnect_solved`` (count), ``rrtconnect_mean_s``,
-        ``rrtconnect_median_s``, ``rrtconnect_p90_s``, ``rrtconnect_max_s`` over all
+        ``rrtconnect_median_s``, ``rrtconnect_p90_s``, ``rrtconnect_p95_s``,
+        ``rrtconnect_max_s`` over all
         problems (an unsolved one counts at the cap: the mean is then a lower bound);
         ``prmstar_solve_rate``.
 
@@ -101,6 +102,7 @@ def planner_summary(rows: Sequence[Mapping]) -> dict:
         "rrtconnect_mean_s": float(t.mean()),
         "rrtconnect_median_s": float(np.median(t)),
         "rrtconnect_p90_s": float(np.quantile(t, 0.9)),
+        "rrtconnect_p95_s": float(np.quantile(t, 0.95)),
         "rrtconnect_max_s": float(t.max()),
         "prmstar_solve_rate": float(np.mean([r["prmstar_solved"] for r in rows])),
     }

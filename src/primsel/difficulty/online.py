@@ -50,39 +50,48 @@ FALLBACKS = ("prmstar", "rrtconnect")
 EQUAL_LENGTH = "_equal_length"
 
 
-def best_selectors(baselines: pd.DataFrame, learners: Sequence[str]) -> dict[str, str]:
-    """The level's best learned metric and best cost predictor by test loss, and the scan.
+def best_selectors(
+    baselines: pd.DataFrame, learners: Sequence[str], require_fullscan: bool = True
+) -> dict[str, str]:
+    """The setting's best learned metric and best cost predictor by test loss, and the scan.
 
     Parameters
     ----------
     baselines : pandas.DataFrame
-        The level's ``table3_baselines.csv`` (``method``, ``test_loss``).
+        The setting's ``table3_baselines.csv`` (``method``, ``test_loss``).
     learners : sequence of str
         The paper's learners that were fitted (``config["learners"]``).
+    require_fullscan : bool
+        Whether the table must have the full scan (a domain without collision counting
+        has none: the roles are then the metric and the predictor).
 
     Returns
     -------
     dict
-        ``metric``, ``predictor`` and ``fullscan`` -> selector name (ties: table order).
+        ``metric``, ``predictor`` and (when the table has it) ``fullscan`` -> selector
+        name (ties: table order).
 
     Raises
     ------
     ValueError
-        If the table has no learned metric, no cost predictor or no full scan.
+        If the table has no learned metric, no cost predictor, or no full scan where one
+        is required.
     """
     loss = dict(zip(baselines["method"], baselines["test_loss"], strict=True))
     metrics = [m for m in learners if m in loss and m not in NOT_LEARNED]
     predictors = [m for m in COST_PREDICTORS if m in loss]
-    if not metrics or not predictors or "fullscan" not in loss:
+    if not metrics or not predictors or (require_fullscan and "fullscan" not in loss):
         raise ValueError(
-            "the level's table needs a learned metric, a cost predictor and the full scan; "
-            f"it has {sorted(loss)}"
+            "the table needs a learned metric, a cost predictor"
+            f"{' and the full scan' if require_fullscan else ''}; it has {sorted(loss)}"
         )
-    return {
+    roles = {
         "metric": min(metrics, key=lambda m: loss[m]),
         "predictor": min(predictors, key=lambda m: loss[m]),
-        "fullscan": "fullscan",
     }
+    if "fullscan" in loss:
+        roles["fullscan"] = "fullscan"
+    return roles
 
 
 def run_level(
@@ -288,7 +297,7 @@ def speedup_rows(
     boot = {"level": level, "n_resamples": n_resamples, "seed": seed}
     metric = roles["metric"]
     out = []
-    for name in (roles[r] for r in ROLES):
+    for name in (roles[r] for r in ROLES if r in roles):
         out += first_solution_rows(
             runs[f"{name}+rrtconnect"], runs["rrtconnect"], method=f"{name}+rrtconnect", **boot
         )
@@ -305,8 +314,8 @@ def speedup_rows(
     out += formula_rows(
         runs[f"{metric}+prmstar"], runs["prmstar"], method=f"{metric}+prmstar", **boot
     )
-    scan = roles["fullscan"]
-    for name in (roles["metric"], roles["predictor"]):
+    scan = roles.get("fullscan")
+    for name in (roles["metric"], roles["predictor"]) if scan else ():
         for fallback in FALLBACKS:
             t_m = np.asarray(runs[f"{name}+{fallback}"]["total_s"], dtype=float)
             t_s = np.asarray(runs[f"{scan}+{fallback}"]["total_s"], dtype=float)

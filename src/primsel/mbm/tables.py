@@ -1,11 +1,13 @@
 """The MotionBenchMaker study's tables, from each scenario's files.
 
-``results/mbm/table.csv`` has one row per (scenario, method): every selector of the
+``results/mbm/losses.csv`` has one row per (scenario, selector): every selector of the
 scenario's Table-III-like table (``table3_baselines.csv``: the paper's learners, the
 constant choice, the cost predictors, NCA) with its test loss, its interval and its paired
-comparisons with Euclidean and the constant choice. ``results/mbm/scenarios.csv`` has one
-row per scenario: the library's planning (candidates planned, solved, kept) and the
-adaptation costs of the test pairs.
+comparisons with Euclidean and the constant choice. ``results/mbm/table.csv`` has one row
+per (scenario, online method): success, mean time with its interval, median time, and for
+a pipeline its selector's test loss with interval. ``results/mbm/scenarios.csv`` has the
+library's planning and the test pairs' adaptation costs, ``results/mbm/planners.csv`` the
+measured planning and checking speed beside VAMP's published figures.
 """
 
 from __future__ import annotations
@@ -92,3 +94,77 @@ def scenario_row(scenario: str, planning: Mapping, costs: Mapping) -> dict:
 
 
 __all__ = ["LOSS_COLUMNS", "loss_table", "scenario_row"]
+
+
+#: VAMP's published figures on these 700 problems (its README's reference run, one core of
+#: a Ryzen 9 7950X): a reference row, not measured here.
+VAMP_PUBLISHED = {
+    "scenario": "all (VAMP, published)",
+    "source": "published, other hardware, not measured here",
+    "n_problems": 700,
+    "valid_problems": 699,
+    "rrtconnect_median_s": 35e-6,
+    "rrtconnect_mean_s": 76e-6,
+    "rrtconnect_p95_s": 343e-6,
+    "simplify_mean_s": 67e-6,
+}
+
+
+def method_table(methods: pd.DataFrame, losses: pd.DataFrame) -> pd.DataFrame:
+    """The online methods of every scenario with their selector's test-loss interval.
+
+    Parameters
+    ----------
+    methods : pandas.DataFrame
+        Every scenario's ``online_methods.csv`` (scenario, method, role, selector,
+        fallback, success, mean and median time with the mean's interval, test_loss).
+    losses : pandas.DataFrame
+        :func:`loss_table`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``methods`` with ``test_loss_lo`` and ``test_loss_hi`` of each pipeline's selector
+        (NaN for a planner).
+    """
+    bounds = losses.rename(columns={"method": "selector"})[
+        ["scenario", "selector", "test_loss_lo", "test_loss_hi"]
+    ]
+    out = methods.merge(bounds, on=["scenario", "selector"], how="left")
+    cols = list(methods.columns)
+    at = cols.index("test_loss") + 1
+    return out[[*cols[:at], "test_loss_lo", "test_loss_hi", *cols[at:]]]
+
+
+def planner_row(scenario: str, planners: Mapping, costs_timing: Mapping) -> dict:
+    """A scenario's measured planning and checking speed.
+
+    Parameters
+    ----------
+    scenario : str
+        The scenario.
+    planners : mapping
+        Its ``planners.json`` (:func:`primsel.difficulty.levels.planner_summary`).
+    costs_timing : mapping
+        Its data's ``costs_timing.json``.
+
+    Returns
+    -------
+    dict
+        ``scenario``, ``source`` ("measured here"), RRTConnect's solved count, mean,
+        median, 90th and 95th percentile and max time to a first solution, PRM*'s solve
+        rate, ``ns_per_check`` (the adaptation's configuration checks, one thread) and
+        ``adapt_attempt_s`` (one adaptation trial).
+    """
+    spc = costs_timing.get("seconds_per_check", float("nan"))
+    tps = costs_timing.get("trials_per_second", float("nan"))
+    return {
+        "scenario": scenario,
+        "source": "measured here",
+        **planners,
+        "ns_per_check": 1e9 * spc if spc == spc else float("nan"),
+        "adapt_attempt_s": 1.0 / tps if tps and tps == tps else float("nan"),
+    }
+
+
+__all__ += ["VAMP_PUBLISHED", "method_table", "planner_row"]

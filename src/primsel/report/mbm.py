@@ -41,17 +41,77 @@ def selector_statement(rows: pd.DataFrame, level: float) -> str:
     return "; ".join(parts) + "."
 
 
-def mbm_markdown(losses: pd.DataFrame, scenarios: pd.DataFrame, level: float) -> str:
-    """The summary section: per scenario, the library, the costs, the selectors.
+def _speedup_cell(rows: pd.DataFrame) -> str:
+    if rows.empty:
+        return "n/a"
+    r = rows.iloc[0]
+    verdict = "faster" if r["speedup_lo"] > 1.0 else "slower" if r["speedup_hi"] < 1.0 else "tie"
+    return f"{r['speedup']:.2f}x [{r['speedup_lo']:.2f}, {r['speedup_hi']:.2f}] ({verdict})"
+
+
+def speedup_statement(speedups: pd.DataFrame, roles: dict, level: float) -> str:
+    """Whether learned selection beats RRTConnect to a first solution and PRM*/BIT* to an
+    equal path length in one scenario.
+
+    Parameters
+    ----------
+    speedups : pandas.DataFrame
+        The scenario's rows of ``speedups.csv``.
+    roles : dict
+        Its ``online_roles.json``.
+    level : float
+        The intervals' coverage.
+
+    Returns
+    -------
+    str
+        One sentence; "faster" where the whole interval of the speedup is above 1.
+    """
+    metric = roles["metric"]
+    first = speedups[
+        (speedups["comparison"] == "first_solution")
+        & (speedups["problems"] == "all")
+        & (speedups["method"] == f"{metric}+rrtconnect")
+    ]
+    parts = [
+        f"{method_label(metric)} + adapt + RRTConnect against RRTConnect to a first "
+        f"solution: {_speedup_cell(first)}"
+    ]
+    for ref in ("prmstar", "bitstar"):
+        eq = speedups[
+            (speedups["comparison"] == "equal_length")
+            & (speedups["problems"] == "with_target")
+            & (speedups["reference"] == ref)
+        ]
+        if not eq.empty:
+            parts.append(f"against {method_label(ref)} to its path length: {_speedup_cell(eq)}")
+    return f"{'; '.join(parts)} ({_pct(level)} paired intervals)."
+
+
+def mbm_markdown(
+    losses: pd.DataFrame,
+    scenarios: pd.DataFrame,
+    level: float,
+    speedups: pd.DataFrame | None = None,
+    roles: dict | None = None,
+    planners: pd.DataFrame | None = None,
+) -> str:
+    """The summary section: per scenario, the library, the costs, the selectors, the speedups.
 
     Parameters
     ----------
     losses : pandas.DataFrame
-        ``results/mbm/table.csv``.
+        ``results/mbm/losses.csv``.
     scenarios : pandas.DataFrame
         ``results/mbm/scenarios.csv``.
     level : float
         The intervals' coverage.
+    speedups : pandas.DataFrame, optional
+        ``results/mbm/speedups.csv``.
+    roles : dict, optional
+        Scenario -> its ``online_roles.json``.
+    planners : pandas.DataFrame, optional
+        ``results/mbm/planners.csv`` (measured rows and VAMP's published one).
 
     Returns
     -------
@@ -77,6 +137,40 @@ def mbm_markdown(losses: pd.DataFrame, scenarios: pd.DataFrame, level: float) ->
         for r in scenarios.to_dict("records")
     ]
     out += [markdown_table(header, rows), ""]
+    if planners is not None:
+        header = [
+            "scenario",
+            "source",
+            "RRTConnect solved",
+            "median ms",
+            "mean ms",
+            "p95 ms",
+            "ns per check",
+            "adaptation attempt ms",
+        ]
+
+        def ms(v):
+            return f"{1e3 * v:.3f}" if v == v else "n/a"
+
+        rows = []
+        for r in planners.to_dict("records"):
+            solved = r.get("rrtconnect_solved")
+            n = r.get("n_problems")
+            rows.append(
+                [
+                    r["scenario"],
+                    r["source"],
+                    f"{int(solved)} / {int(n)}" if solved == solved else "n/a",
+                    ms(r["rrtconnect_median_s"]),
+                    ms(r["rrtconnect_mean_s"]),
+                    ms(r["rrtconnect_p95_s"]),
+                    f"{r['ns_per_check']:.0f}"
+                    if r.get("ns_per_check") == r.get("ns_per_check")
+                    else "n/a",
+                    ms(r.get("adapt_attempt_s", float("nan"))),
+                ]
+            )
+        out += [markdown_table(header, rows), ""]
     header = ["scenario", "method", f"test loss [{_pct(level)}]", "vs Euclidean", "vs constant"]
     rows = []
     for r in losses.to_dict("records"):
@@ -101,8 +195,12 @@ def mbm_markdown(losses: pd.DataFrame, scenarios: pd.DataFrame, level: float) ->
         )
     out += [markdown_table(header, rows), ""]
     for scenario, group in losses.groupby("scenario", sort=False):
-        out.append(f"- **{scenario}**: {selector_statement(group, level)}")
+        line = f"- **{scenario}**: {selector_statement(group, level)}"
+        if speedups is not None and roles is not None and scenario in roles:
+            own = speedups[speedups["scenario"] == scenario]
+            line += " " + speedup_statement(own, roles[scenario], level)
+        out.append(line)
     return "\n".join(out) + "\n"
 
 
-__all__ = ["mbm_markdown", "selector_statement"]
+__all__ = ["mbm_markdown", "selector_statement", "speedup_statement"]

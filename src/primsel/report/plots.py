@@ -262,8 +262,16 @@ def plot_library_scaling(losses: pd.DataFrame, times: pd.DataFrame, png, pdf=Non
     save_figure(fig, png, pdf)
 
 
-def plot_difficulty(methods: pd.DataFrame, losses: pd.DataFrame, level: float, png, pdf=None):
-    """The difficulty study: mean time per problem per level, and the selectors' losses.
+def plot_difficulty(
+    methods: pd.DataFrame,
+    losses: pd.DataFrame,
+    level: float,
+    png,
+    pdf=None,
+    group: str = "level",
+):
+    """Mean time per problem per setting, and the selectors' losses (the difficulty study's
+    levels, or the MotionBenchMaker study's scenarios).
 
     Parameters
     ----------
@@ -277,7 +285,11 @@ def plot_difficulty(methods: pd.DataFrame, losses: pd.DataFrame, level: float, p
         Coverage of the intervals (for the axis labels).
     png, pdf : path-like
         Output files.
+    group : str
+        The column naming the settings (``"level"``, ``"scenario"``).
     """
+    methods = methods.rename(columns={group: "level"})
+    losses = losses.rename(columns={group: "level"})
     levels = list(dict.fromkeys(methods["level"]))
     x = np.arange(len(levels))
     fig, (ax_time, ax_loss) = plt.subplots(1, 2, figsize=(12.0, 4.6))
@@ -291,7 +303,8 @@ def plot_difficulty(methods: pd.DataFrame, losses: pd.DataFrame, level: float, p
         ("predictor", "best cost predictor"),
     ):
         pick = (methods["role"] == role) & (methods["fallback"] == "rrtconnect")
-        lines.append((f"{label} + adapt + RRTConnect", pick))
+        if pick.any():  # a domain without collision counting has no full scan
+            lines.append((f"{label} + adapt + RRTConnect", pick))
     for i, (label, pick) in enumerate(lines):
         sub = methods[pick].set_index("level").reindex(levels)
         mean = sub["mean_s"].to_numpy(dtype=float)

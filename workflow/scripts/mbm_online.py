@@ -1,0 +1,55 @@
+"""A MotionBenchMaker scenario's online comparison: pipelines with both fallbacks against
+the planners from scratch, on the scenario's first test problems."""
+
+import pandas as pd
+
+from primsel.difficulty.levels import planner_rows, planner_summary
+from primsel.difficulty.online import best_selectors, method_rows, run_level, speedup_rows
+from primsel.io import load_npz, save_npz, write_csv, write_json
+from primsel.motion.domain import make_domain
+from primsel.online.study import study_inputs
+from primsel.runtime import limit_threads, setup_logging
+from primsel.selection import load_learner
+
+log = setup_logging(snakemake.log[0])
+limit_threads(snakemake.threads)
+
+p, scenario = snakemake.params, snakemake.wildcards.scenario
+domain = make_domain(p.domain)
+data = load_npz(snakemake.input.data)
+table = pd.read_csv(snakemake.input.baselines)
+# the Panda has no collision-count selectors: the roles are the metric and the predictor
+roles = best_selectors(table, p.learners, require_fullscan=False)
+models = dict(zip(p.fitted, snakemake.input.models, strict=True))
+selectors = {name: load_learner(models[name]) for name in roles.values()}
+n = p.online["n_problems"]
+inputs = study_inputs(data, n, domain)
+runs = run_level(
+    selectors,
+    inputs["problems"],
+    inputs["X"],
+    inputs["paths"],
+    domain,
+    seed=p.seed,
+    adapt_params=domain.adapt_params(p.adapt),
+    plan_time_s=p.online["plan_time_s"],
+    rrtconnect_cap_s=p.online["rrtconnect_cap_s"],
+    cost_cap_s=p.online["cost_cap_s"],
+    metric=roles["metric"],
+    equal_length_planners=p.online["equal_length_planners"],
+    progress=lambda name: log.info("%s: %s on %d problems", scenario, name, n),
+)
+boot = {"level": p.level, "n_resamples": p.n_resamples, "seed": p.interval_seed}
+losses = dict(zip(table["method"], table["test_loss"], strict=True))
+save_npz(
+    snakemake.output.runs, **{f"{r}/{k}": v for r, run in runs.items() for k, v in run.items()}
+)
+methods = pd.DataFrame(method_rows(scenario, runs, roles, losses, **boot))
+speedups = pd.DataFrame(speedup_rows(scenario, runs, roles, **boot))
+write_csv(snakemake.output.methods, methods.rename(columns={"level": "scenario"}))
+write_csv(snakemake.output.speedups, speedups.rename(columns={"level": "scenario"}))
+write_json(snakemake.output.roles, roles)
+# the scenario's planners from scratch, from the same runs (wall times: measurements)
+write_json(
+    snakemake.output.planners, planner_summary(planner_rows(runs["rrtconnect"], runs["prmstar"]))
+)
