@@ -287,6 +287,16 @@ def merged(base: dict, override: dict) -> dict:
     return out
 
 
+@pytest.mark.parametrize(
+    "override", sorted((REPO / "workflow" / "resources").glob("*.yaml")), ids=lambda p: p.name
+)
+def test_every_shipped_configfile_passes_the_checks(override):
+    cfg = merged(FULL, yaml.safe_load(override.read_text()))
+    jsonschema.validate(cfg, SCHEMA)
+    assert not unknown_keys(cfg, SCHEMA)
+    check_config(cfg)
+
+
 def workflow_error(cfg: dict) -> str | None:
     """The message the workflow stops with, by its checks in common.smk's order: unknown
     keys, the schema, then :func:`check_config`; None if the config passes them all."""

@@ -54,10 +54,10 @@ def test_every_selector_of_every_scenario_has_its_loss_and_interval(study):
     work, _ = study
     losses = pd.read_csv(work / "results" / "mbm" / "losses.csv")
     assert list(dict.fromkeys(losses["scenario"])) == SCENARIOS
-    fitted = {*TINY["learners"], *TINY["predictors"], "nca_global"}
+    # the collision-count selectors count the Panda's collisions of the retargeted paths
+    methods = {*TINY["learners"], *TINY["predictors"], *TINY["motion"]["baselines"]}
     for _, rows in losses.groupby("scenario"):
-        # the collision-count selectors count the planar arm's collisions: left out
-        assert set(rows["method"]) == fitted
+        assert set(rows["method"]) == methods
     assert (losses["test_loss_lo"] <= losses["test_loss"] + 1e-12).all()
     assert (losses["test_loss"] <= losses["test_loss_hi"] + 1e-12).all()
     summary = (work / "results" / "mbm" / "summary.md").read_text()
@@ -74,8 +74,8 @@ def test_the_online_comparison_of_every_scenario(study):
     for scenario in SCENARIOS:
         rows = table[table["scenario"] == scenario].set_index("method")
         assert {"rrtconnect", "prmstar", "prmstar_equal_length"} <= set(rows.index)
-        pipelines = rows[rows["role"].isin(["metric", "predictor"])]
-        assert len(pipelines) == 4 and (pipelines["n_problems"] == n).all()
+        pipelines = rows[rows["role"].isin(["metric", "predictor", "fullscan"])]
+        assert len(pipelines) == 6 and (pipelines["n_problems"] == n).all()
         assert (pipelines["test_loss_lo"] <= pipelines["test_loss"] + 1e-12).all()
         timed = rows[rows["mean_s"].notna()]  # a planner run to a length no pipeline reached: none
         assert "rrtconnect" in timed.index and (timed["mean_s_lo"] <= timed["mean_s"] + 1e-12).all()

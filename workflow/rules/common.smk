@@ -24,6 +24,7 @@ from primsel.config_checks import (  # noqa: E402
 )
 from primsel.motion.domain import (  # noqa: E402
     ARM_DOMAINS,
+    COUNT_DOMAINS,
     DEFAULT_DOMAIN,
     domain_config,
 )

@@ -77,6 +77,7 @@ rule mbm_online:
                 "difficulty.online",
                 "online.study",
                 "motion.panda.domain",
+                "selection.collision_count",
                 *MOTION_CODE,
             ),
         ),
@@ -99,6 +100,7 @@ rule mbm_online:
         seed=DIFF_SEED,
         learners=config["learners"],
         fitted=FITTED,
+        fullscan=MOTION["baselines"].get("fullscan", {}),
         online=MBM.get("online", {}),
         adapt=lambda wc: STAGE["costs"][SETTINGS[f"mbm/{wc.scenario}"]["train"]][
             "adapt"

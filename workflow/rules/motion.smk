@@ -216,11 +216,11 @@ rule motion_baselines:
     params:
         **INTERVALS,
         learners=FITTED,
-        # Lightning and the full scan count the arm's collisions: an arm domain only
+        # Lightning and the full scan need a domain that counts collisions
         baselines=lambda wc: {
             k: v
             for k, v in MOTION["baselines"].items()
-            if STAGE["data"][wc.key]["domain"]["domain"] in ARM_DOMAINS
+            if STAGE["data"][wc.key]["domain"]["domain"] in COUNT_DOMAINS
             or k not in COLLISION_COUNT
         },
         repeats=MOTION["timing_repeats"],

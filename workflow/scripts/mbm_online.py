@@ -10,6 +10,7 @@ from primsel.motion.domain import make_domain
 from primsel.online.study import study_inputs
 from primsel.runtime import limit_threads, setup_logging
 from primsel.selection import load_learner
+from primsel.selection.registry import make_selector
 
 log = setup_logging(snakemake.log[0])
 limit_threads(snakemake.threads)
@@ -18,10 +19,13 @@ p, scenario = snakemake.params, snakemake.wildcards.scenario
 domain = make_domain(p.domain)
 data = load_npz(snakemake.input.data)
 table = pd.read_csv(snakemake.input.baselines)
-# the Panda has no collision-count selectors: the roles are the metric and the predictor
+# the metric, the predictor and (where the baselines table has it) the full scan
 roles = best_selectors(table, p.learners, require_fullscan=False)
 models = dict(zip(p.fitted, snakemake.input.models, strict=True))
-selectors = {name: load_learner(models[name]) for name in roles.values()}
+selectors = {
+    name: make_selector(name, **p.fullscan) if role == "fullscan" else load_learner(models[name])
+    for role, name in roles.items()
+}
 n = p.online["n_problems"]
 inputs = study_inputs(data, n, domain)
 runs = run_level(

@@ -53,6 +53,10 @@ DISC_DOMAINS = ("planar_arm", "point_disc")
 #: Domains whose robot is the paper's compiled arm (the arm-only parts need one).
 ARM_DOMAINS = ("planar_arm",)
 
+#: Domains whose collisions the collision-count selectors (Lightning, the full scan) count:
+#: the arm's compiled count, or the domain's own ``invalid_state_counter``.
+COUNT_DOMAINS = ("planar_arm", "panda_mbm")
+
 #: The ``motion.adapt`` keys each domain's :meth:`MotionDomain.adapt_params` reads; a
 #: motion sweep may vary only these (besides ``n_trials`` and ``edges_per_problem``).
 ADAPT_KEYS = {

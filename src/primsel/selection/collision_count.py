@@ -10,9 +10,11 @@ Selection may import the motion package for this; the motion package never impor
 selection.
 
 They count collisions of the compiled arm, of any number of links (the paper's 4 links with
-the scalar 4-link check, n links with its n-link form, the same arithmetic): they take an
-:class:`~primsel.motion.arm.Arm` or the planar-arm domain and refuse every other motion
-domain (:func:`primsel.motion.planar_arm.arm_of`).
+the scalar 4-link check, n links with its n-link form, the same arithmetic), given an
+:class:`~primsel.motion.arm.Arm` or the planar-arm domain; another domain counts with its
+own ``invalid_state_counter(paths, resolution)`` (the Panda's retargets each candidate to
+the query's start and goal first), and a domain without one is refused
+(:func:`primsel.motion.planar_arm.arm_of`).
 """
 
 from __future__ import annotations
@@ -243,12 +245,14 @@ class CollisionCountSelector:
             the invalid-state counts of its candidates and the argmin (the timed part of
             :meth:`select_problems`).
         """
-        arm = arm_of(arm, f"selector {self.name}")
         problems = list(problems)
+        n = len(problems)
+        if not isinstance(arm, Arm | PlanarArmDomain) and hasattr(arm, "invalid_state_counter"):
+            return self._prepare_domain(paths, problems, arm, query_ids)
+        arm = arm_of(arm, f"selector {self.name}")
         for i, p in enumerate(problems):
             if not isinstance(p, Problem):
                 raise TypeError(f"problem {i} is a {type(p).__name__}, not a Problem")
-        n = len(problems)
         if query_ids is None:
             ids = list(range(n))
         else:
@@ -273,6 +277,26 @@ class CollisionCountSelector:
             cand = cand_lists[i]
             counts = np.empty(cand.shape[0], dtype=np.int64)
             count(Q, offsets, cand, lengths, *tables, counts)
+            best = int(np.argmin(counts))  # first minimum; candidates are increasing
+            return int(cand[best]), int(counts[best])
+
+        return query
+
+    def _prepare_domain(self, paths, problems, domain, query_ids):
+        """:meth:`prepare` for a domain that counts with its ``invalid_state_counter``."""
+        if isinstance(paths, np.ndarray) or len(paths) == 0 or any(p is None for p in paths):
+            raise ValueError("paths must be a non-empty sequence of waypoint arrays, none None")
+        ids = list(range(len(problems))) if query_ids is None else list(query_ids)
+        if len(ids) != len(problems):
+            raise ValueError(f"{len(ids)} query ids for {len(problems)} problems")
+        count = domain.invalid_state_counter(paths, self.resolution)
+        cand_lists = [self.candidates(len(paths), q) for q in ids]
+        if problems:  # load the compiled checks, untimed
+            count(problems[0], cand_lists[0][:1])
+
+        def query(i: int) -> tuple[int, int]:
+            cand = cand_lists[i]
+            counts = count(problems[i], cand)
             best = int(np.argmin(counts))  # first minimum; candidates are increasing
             return int(cand[best]), int(counts[best])
 
@@ -389,7 +413,11 @@ def select_for_test_problems(
         Wall time of every query (a measurement).
     """
     paths = unpack_paths(data["primitive_path_points"], data["primitive_path_offsets"])
-    problems = unpack_problems(data["test_centres"], data["test_radii"], data["test_counts"])
+    if isinstance(arm, Arm | PlanarArmDomain):
+        problems = unpack_problems(data["test_centres"], data["test_radii"], data["test_counts"])
+    else:  # the domain's own packing of the test problems
+        packed = {k.removeprefix("test_"): v for k, v in data.items() if k.startswith("test_")}
+        problems = arm.unpack_problems(packed)
     idx, invalid, secs = selector.select_problems(
         paths, problems, arm, query_ids=np.arange(len(problems))
     )

@@ -177,3 +177,25 @@ def test_adapt_once_is_a_trial_of_the_retargeted_path(domain):
     assert rounds <= PARAMS.max_rounds and checks > 0
     if ok:
         assert not collisions_np(panda_model(), problem, dense).any()
+
+
+def test_the_full_scan_counts_invalid_states_of_retargeted_paths_as_the_oracle(domain):
+    from primsel.motion.collision import densify
+    from primsel.selection.registry import make_selector
+
+    library = domain.sample_many(0, "library", range(4))
+    problems = domain.sample_many(0, "test", range(3))
+    paths = [np.stack([p.start, p.goal]) for p in library]
+    scan = make_selector("fullscan", resolution=0.05)
+    idx, invalid, _ = scan.select_problems(paths, problems, domain)
+    model = panda_model()
+    for i, problem in enumerate(problems):
+        counts = [
+            int(collisions_np(model, problem, densify(domain.retarget(p, problem), 0.05)).sum())
+            for p in paths
+        ]
+        assert invalid[i] == min(counts) and idx[i] == int(np.argmin(counts))
+    assert max(invalid) > 0  # graded: some chosen path still collides
+    lightning = make_selector("lightning", n_candidates=2, random_state=0)
+    li, _, _ = lightning.select_problems(paths, problems, domain)
+    assert all(0 <= j < len(paths) for j in li)

@@ -36,10 +36,11 @@ import numpy as np
 from primsel.motion.adaptation.driver import adapt_once, failure_rates
 from primsel.motion.adaptation.params import DEFAULT_PARAMS, AdaptParams
 from primsel.motion.adaptation.seam import LoopRobot
+from primsel.motion.collision import densify
 from primsel.motion.panda import features as panda_features
 from primsel.motion.panda import packing, splits
 from primsel.motion.panda.certify import motion_certified, path_certified
-from primsel.motion.panda.checks import config_collides, motion_sampled_collides
+from primsel.motion.panda.checks import config_collides, configs_collide, motion_sampled_collides
 from primsel.motion.panda.loop_robot import panda_robot
 from primsel.motion.panda.robot import READY, PandaModel, panda_model
 from primsel.motion.panda.scenes import (
@@ -475,6 +476,43 @@ class PandaDomain:
             params=params,
             robot=self.robot(),
         )
+
+    # -------------------------------------------------------------- collision counting
+
+    def invalid_state_counter(self, paths: Sequence[np.ndarray], resolution: float):
+        """How Lightning and the full scan count a stored path's invalid states here.
+
+        A candidate path is first retargeted to the query problem's start and goal (as the
+        adaptation does), then densified at ``resolution`` (rad per joint) and every
+        configuration checked exactly.
+
+        Parameters
+        ----------
+        paths : sequence of numpy.ndarray
+            The library's waypoint paths (m_j, 7).
+        resolution : float
+            Resolution e of the densified paths.
+
+        Returns
+        -------
+        callable
+            ``count(problem, candidates) -> int64 (len(candidates),)``: the invalid states
+            of each candidate path in ``problem``.
+        """
+        kernel = self._kernel()
+        paths = [np.asarray(p, dtype=np.float64) for p in paths]
+
+        def count(problem: PandaProblem, candidates) -> np.ndarray:
+            scene = PandaScene.of(problem)
+            out = np.empty(len(candidates), dtype=np.int64)
+            for k, j in enumerate(candidates):
+                Q = np.ascontiguousarray(densify(self.retarget(paths[j], problem), resolution))
+                hit = np.zeros(Q.shape[0], dtype=np.bool_)
+                configs_collide(kernel, scene, Q, hit)
+                out[k] = int(hit.sum())
+            return out
+
+        return count
 
     # -------------------------------------------------------------- figure
 
