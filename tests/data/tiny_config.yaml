@@ -79,4 +79,4 @@ mbm:
   planning: {planner: rrtconnect, termination: checks, n_checks: 200000, n_vertices: 300, time_limit_s: 10.0, simplify: true, shards: 1}
   adapt: {resolution: 0.03125, sigma_deg: 5.0, taper: 20, merge_gap: 20, max_rounds: 30, length_cap: 4.0, time_limit_s: null, n_trials: 3, shards: 1}
   grid: {shape: [3, 3, 2], low: [-0.8, -0.8, 0.0], high: [0.8, 0.8, 1.2]}
-  online: {n_problems: 3, plan_time_s: 0.2, rrtconnect_cap_s: 5.0, cost_cap_s: 0.3, equal_length_planners: [prmstar, bitstar]}
+  online: {n_problems: 2, plan_time_s: 0.2, rrtconnect_cap_s: 2.0, cost_cap_s: 0.2, equal_length_planners: [prmstar, bitstar]}

@@ -10,6 +10,11 @@ with no state shared in memory. See docs/cluster.md.
 The same run is the workflow's determinism check: its jobs run in another order, in other
 processes and on one thread each (``--max-threads 1``; the local run gives the two-thread
 rule two), and every result file but the measurements equals the local run's.
+
+It builds the targets below, not the whole study: every job under a cluster executor
+re-reads the workflow in its own process, and the stages they need (the synthetic tables,
+the motion study's problems, planning, costs, learners and baselines, the adaptation
+report's two-thread job) are the ones whose outputs could depend on order or threads.
 """
 
 import copy
@@ -37,6 +42,13 @@ pytestmark = [pytest.mark.workflow, pytest.mark.xdist_group("small_build")]
 
 TINY = yaml.safe_load((REPO / "tests" / "data" / "tiny_config.yaml").read_text())
 CLUSTER = REPO / "tests" / "workflow" / "cluster"
+#: What the cluster run builds (module docstring).
+TARGETS = (
+    "results/tables/table1_synthetic.csv",
+    "results/tables/table3_motion.csv",
+    "results/tables/table3_baselines.md",
+    "results/motion/adaptation_report.md",
+)
 
 
 def cluster_args(state) -> list[str]:
@@ -66,12 +78,12 @@ def test_cluster_run_equals_the_local_run(small_reference, tmp_path):
     # make them differ; the cluster jobs get it through the environment, as on SLURM.
     cluster = make_workdir(_mkdir(tmp_path / "cluster"), copy.deepcopy(cfg))
     (cluster / ".env.json").write_text(json.dumps(env))  # run_snakemake uses it every call
-    n_jobs = len(planned_jobs(cluster))
+    n_jobs = len(planned_jobs(cluster, *TARGETS))
     assert n_jobs > 20
 
     state = cluster / ".cluster"
     t0 = time.monotonic()
-    proc = run_snakemake(cluster, *cluster_args(state))
+    proc = run_snakemake(cluster, *cluster_args(state), *TARGETS)
     print(f"cluster-generic run: {time.monotonic() - t0:.0f} s, {n_jobs} jobs")
 
     # Every job but the local ones (the target rule `all`) went through the submit script,
@@ -92,8 +104,9 @@ def test_cluster_run_equals_the_local_run(small_reference, tmp_path):
         # on one thread, whatever its rule asks for
         assert "--max-threads 1" in job_log
 
-    assert len(result_files(cluster)) > 60
-    assert compare_outputs(local, cluster) > 50
+    built = result_files(cluster)
+    assert len(built) > 40 and all((local / f).exists() for f in built)
+    assert compare_outputs(local, cluster, only=built) > 30
     # the planning shards, the pool and the library are compared too (none is a measurement):
     # the study plans in the default mode, a vertex budget, so planning is deterministic
     default = yaml.safe_load((REPO / "config.yaml").read_text())["motion"]["planning"]
@@ -103,7 +116,7 @@ def test_cluster_run_equals_the_local_run(small_reference, tmp_path):
         *(motion_dir(local, stage="library") / n for n in ("pool.npz", "library.npz")),
     ]
     assert compare_outputs(local, cluster, only=[p.relative_to(local) for p in motion]) == 3
-    assert planned_jobs(cluster) == []
+    assert planned_jobs(cluster, *TARGETS) == []
 
 
 def _mkdir(path):

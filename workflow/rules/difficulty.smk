@@ -104,6 +104,9 @@ rule difficulty_online:
         ENV_FILE
     threads: 1
     params:
+        name=lambda wc: wc.level,
+        group="level",
+        require_fullscan=True,
         domain=level_robot,
         seed=lambda wc: int(wc.seed),
         learners=config["learners"],
@@ -117,4 +120,4 @@ rule difficulty_online:
         n_resamples=INTERVALS["n_resamples"],
         interval_seed=INTERVALS["seed"],
     script:
-        "../scripts/difficulty_online.py"
+        "../scripts/setting_online.py"

@@ -96,6 +96,10 @@ rule mbm_online:
         ENV_FILE
     threads: 1
     params:
+        name=lambda wc: wc.scenario,
+        group="scenario",
+        # a scenario's baselines table has the full scan (the Panda counts collisions)
+        require_fullscan=False,
         domain=mbm_robot,
         seed=DIFF_SEED,
         learners=config["learners"],
@@ -109,4 +113,4 @@ rule mbm_online:
         n_resamples=INTERVALS["n_resamples"],
         interval_seed=INTERVALS["seed"],
     script:
-        "../scripts/mbm_online.py"
+        "../scripts/setting_online.py"

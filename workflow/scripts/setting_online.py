@@ -1,14 +1,11 @@
-"""A difficulty level's online comparison: pipelines with both fallbacks against planners."""
+"""One motion setting's online comparison (a difficulty level, a MotionBenchMaker scenario):
+pipelines with both fallbacks against the planners from scratch, on its first test
+problems."""
 
 import pandas as pd
 
 from primsel.difficulty.levels import planner_rows, planner_summary
-from primsel.difficulty.online import (
-    best_selectors,
-    method_rows,
-    run_level,
-    speedup_rows,
-)
+from primsel.difficulty.online import best_selectors, method_rows, run_level, speedup_rows
 from primsel.io import load_npz, save_npz, write_csv, write_json
 from primsel.motion.domain import make_domain
 from primsel.online.study import study_inputs
@@ -19,15 +16,17 @@ from primsel.selection.registry import make_selector
 log = setup_logging(snakemake.log[0])
 limit_threads(snakemake.threads)
 
-p, level = snakemake.params, snakemake.wildcards.level
+p = snakemake.params
+name = p.name
 domain = make_domain(p.domain)
 data = load_npz(snakemake.input.data)
 table = pd.read_csv(snakemake.input.baselines)
-roles = best_selectors(table, p.learners)
+# the best metric, the best predictor and the full scan (where the domain counts collisions)
+roles = best_selectors(table, p.learners, require_fullscan=p.require_fullscan)
 models = dict(zip(p.fitted, snakemake.input.models, strict=True))
 selectors = {
-    name: make_selector(name, **p.fullscan) if role == "fullscan" else load_learner(models[name])
-    for role, name in roles.items()
+    sel: make_selector(sel, **p.fullscan) if role == "fullscan" else load_learner(models[sel])
+    for role, sel in roles.items()
 }
 n = p.online["n_problems"]
 inputs = study_inputs(data, n, domain)
@@ -44,17 +43,21 @@ runs = run_level(
     cost_cap_s=p.online["cost_cap_s"],
     metric=roles["metric"],
     equal_length_planners=p.online["equal_length_planners"],
-    progress=lambda name: log.info("%s: %s on %d problems", level, name, n),
+    progress=lambda run: log.info("%s: %s on %d problems", name, run, n),
 )
 boot = {"level": p.level, "n_resamples": p.n_resamples, "seed": p.interval_seed}
 losses = dict(zip(table["method"], table["test_loss"], strict=True))
 save_npz(
     snakemake.output.runs, **{f"{r}/{k}": v for r, run in runs.items() for k, v in run.items()}
 )
-write_csv(snakemake.output.methods, pd.DataFrame(method_rows(level, runs, roles, losses, **boot)))
-write_csv(snakemake.output.speedups, pd.DataFrame(speedup_rows(level, runs, roles, **boot)))
+# the setting's column is named as its study names it (level, scenario)
+named = {"level": p.group}
+methods = pd.DataFrame(method_rows(name, runs, roles, losses, **boot)).rename(columns=named)
+speedups = pd.DataFrame(speedup_rows(name, runs, roles, **boot)).rename(columns=named)
+write_csv(snakemake.output.methods, methods)
+write_csv(snakemake.output.speedups, speedups)
 write_json(snakemake.output.roles, roles)
-# the level's planners from scratch, from the same runs (wall times: measurements)
+# the setting's planners from scratch, from the same runs (wall times: measurements)
 write_json(
     snakemake.output.planners, planner_summary(planner_rows(runs["rrtconnect"], runs["prmstar"]))
 )
