@@ -103,6 +103,17 @@ def test_the_euclidean_row_recomputed_from_the_saved_arrays(study):
         assert table.loc[(scenario, "euclidean"), "test_loss"] == pytest.approx(loss, rel=1e-5)
 
 
+def test_the_pooled_losses_are_the_scenarios_losses_averaged_over_their_problems(study):
+    work, _ = study
+    losses = pd.read_csv(work / "results" / "mbm" / "losses.csv")
+    pooled = pd.read_csv(work / "results" / "mbm" / "pooled.csv").set_index("method")
+    n = TINY["mbm"]["pools"]["test"]  # every scenario has as many test problems
+    assert (pooled["n_problems"] == n * len(SCENARIOS)).all()
+    for method, rows in losses.groupby("method"):
+        assert pooled.loc[method, "test_loss"] == pytest.approx(rows["test_loss"].mean(), rel=1e-5)
+    assert (pooled["test_loss_lo"] <= pooled["test_loss"] + 1e-9).all()
+
+
 def test_the_pools_are_the_splits_and_every_library_path_is_free_by_fine_sampling(study):
     """From data.npz alone: the library's paths, densified, touch no obstacle (numpy oracle)."""
     work, _ = study

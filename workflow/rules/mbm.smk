@@ -24,6 +24,10 @@ rule mbm_table:
             setting_file(f"mbm/{s}", "data", "costs_summary.json")
             for s in MBM_SCENARIOS
         ],
+        regrets=[
+            setting_file(f"mbm/{s}", "data", "table3_regrets.npz")
+            for s in MBM_SCENARIOS
+        ],
         costs_timing=[
             setting_file(f"mbm/{s}", "data", "costs_timing.json")
             for s in MBM_SCENARIOS
@@ -36,6 +40,7 @@ rule mbm_table:
     output:
         csv="results/mbm/table.csv",
         losses="results/mbm/losses.csv",
+        pooled="results/mbm/pooled.csv",
         scenarios="results/mbm/scenarios.csv",
         speedups="results/mbm/speedups.csv",
         planners="results/mbm/planners.csv",
@@ -56,6 +61,8 @@ rule mbm_table:
     params:
         scenarios=MBM_SCENARIOS,
         level=INTERVALS["level"],
+        n_resamples=INTERVALS["n_resamples"],
+        interval_seed=INTERVALS["seed"],
     script:
         "../scripts/mbm_table.py"
 

@@ -205,6 +205,7 @@ rule motion_baselines:
         ),
     output:
         csv="results/motion/data/{key}/table3_baselines.csv",
+        regrets="results/motion/data/{key}/table3_regrets.npz",
         timing="results/motion/data/{key}/table3_baselines_timing.json",
     log:
         "results/logs/motion/data/{key}/table3_baselines.log",

@@ -3,12 +3,13 @@ library, online comparison and planners."""
 
 import pandas as pd
 
-from primsel.io import read_json, write_csv, write_text
+from primsel.io import load_npz, read_json, write_csv, write_text
 from primsel.mbm.tables import (
     VAMP_PUBLISHED,
     loss_table,
     method_table,
     planner_row,
+    pooled_table,
     scenario_row,
 )
 from primsel.report.mbm import mbm_markdown
@@ -27,6 +28,13 @@ scenarios = pd.DataFrame(
         for s, plan, costs in zip(names, inp.planning, inp.costs, strict=True)
     ]
 )
+pooled = pooled_table(
+    {s: load_npz(f) for s, f in zip(names, inp.regrets, strict=True)},
+    dict(zip(losses["method"], losses["label"], strict=False)),
+    level=p.level,
+    n_resamples=p.n_resamples,
+    seed=p.interval_seed,
+)
 methods = method_table(pd.concat([pd.read_csv(f) for f in inp.methods]), losses)
 speedups = pd.concat([pd.read_csv(f) for f in inp.speedups], ignore_index=True)
 roles = {s: read_json(f) for s, f in zip(names, inp.roles, strict=True)}
@@ -40,12 +48,16 @@ planners = pd.DataFrame(
 for out, df in (
     (snakemake.output.csv, methods),
     (snakemake.output.losses, losses),
+    (snakemake.output.pooled, pooled),
     (snakemake.output.scenarios, scenarios),
     (snakemake.output.speedups, speedups),
     (snakemake.output.planners, planners),
 ):
     write_csv(out, df)
-write_text(snakemake.output.md, mbm_markdown(losses, scenarios, p.level, speedups, roles, planners))
+write_text(
+    snakemake.output.md,
+    mbm_markdown(losses, scenarios, p.level, speedups, roles, planners, pooled),
+)
 plot_difficulty(
     methods, losses, p.level, snakemake.output.png, snakemake.output.pdf, group="scenario"
 )

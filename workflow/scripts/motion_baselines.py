@@ -9,7 +9,7 @@ over test problems against Euclidean and the constant choice.
 import pandas as pd
 
 from primsel.intervals import paired_comparison_columns, per_problem_regret
-from primsel.io import load_npz, read_json, write_csv, write_json
+from primsel.io import load_npz, read_json, save_npz, write_csv, write_json
 from primsel.motion.domain import make_domain
 from primsel.runtime import limit_threads, setup_logging
 from primsel.selection import load_learner
@@ -41,5 +41,7 @@ table = pd.DataFrame(rows).merge(
     pd.DataFrame.from_dict(cols, orient="index"), left_on="method", right_index=True
 )
 write_csv(snakemake.output.csv, table)
+# every method's per-problem regret on the test problems, for intervals pooled over settings
+save_npz(snakemake.output.regrets, **regrets)
 write_json(snakemake.output.timing, {"selection_seconds_median": seconds})
 log.info("\n%s", table.to_string())

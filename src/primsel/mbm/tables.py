@@ -14,7 +14,10 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
+import numpy as np
 import pandas as pd
+
+from primsel.intervals import paired_comparison_columns
 
 #: Columns of a scenario's baselines table carried into the study's table.
 LOSS_COLUMNS = (
@@ -167,4 +170,54 @@ def planner_row(scenario: str, planners: Mapping, costs_timing: Mapping) -> dict
     }
 
 
-__all__ += ["VAMP_PUBLISHED", "method_table", "planner_row"]
+def pooled_table(
+    regrets: Mapping[str, Mapping[str, np.ndarray]],
+    labels: Mapping[str, str],
+    *,
+    level: float = 0.9,
+    n_resamples: int = 2000,
+    seed: int = 0,
+) -> pd.DataFrame:
+    """Every selector's test loss pooled over the scenarios, with paired intervals.
+
+    Each selector is fitted per scenario and chooses within its scenario's library; pooling
+    averages its per-problem regrets over every scenario's test problems, and the paired
+    bootstrap resamples (scenario, problem) units, all selectors with the same draws.
+
+    Parameters
+    ----------
+    regrets : mapping
+        Scenario -> its ``table3_regrets.npz`` (method -> per-problem regret).
+    labels : mapping
+        Method -> its table label.
+    level, n_resamples, seed
+        The paired bootstrap.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``method``, ``label``, ``n_problems``, ``test_loss`` (pooled mean), its interval
+        and the paired differences with Euclidean and the constant choice
+        (:func:`primsel.intervals.paired_comparison_columns`). Only methods every scenario
+        has.
+    """
+    scenarios = list(regrets)
+    methods = [m for m in regrets[scenarios[0]] if all(m in regrets[s] for s in scenarios)]
+    pooled = {m: np.concatenate([np.asarray(regrets[s][m]) for s in scenarios]) for m in methods}
+    cols = paired_comparison_columns(
+        pooled, metric="test_loss", level=level, n_resamples=n_resamples, seed=seed
+    )
+    rows = [
+        {
+            "method": m,
+            "label": labels.get(m, m),
+            "n_problems": int(pooled[m].size),
+            "test_loss": float(pooled[m].mean()),
+            **cols[m],
+        }
+        for m in methods
+    ]
+    return pd.DataFrame(rows)
+
+
+__all__ += ["VAMP_PUBLISHED", "method_table", "planner_row", "pooled_table"]

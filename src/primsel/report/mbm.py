@@ -95,6 +95,7 @@ def mbm_markdown(
     speedups: pd.DataFrame | None = None,
     roles: dict | None = None,
     planners: pd.DataFrame | None = None,
+    pooled: pd.DataFrame | None = None,
 ) -> str:
     """The summary section: per scenario, the library, the costs, the selectors, the speedups.
 
@@ -112,6 +113,8 @@ def mbm_markdown(
         Scenario -> its ``online_roles.json``.
     planners : pandas.DataFrame, optional
         ``results/mbm/planners.csv`` (measured rows and VAMP's published one).
+    pooled : pandas.DataFrame, optional
+        ``results/mbm/pooled.csv``.
 
     Returns
     -------
@@ -194,6 +197,35 @@ def mbm_markdown(
             ]
         )
     out += [markdown_table(header, rows), ""]
+    if pooled is not None:
+        out += [
+            "Pooled over the scenarios (each selector fitted per scenario; paired intervals "
+            "over every scenario's test problems):",
+            "",
+        ]
+        rows = [
+            [
+                r["label"],
+                interval_cell(r["test_loss"], r["test_loss_lo"], r["test_loss_hi"]),
+                interval_cell(
+                    r["diff_vs_euclidean"],
+                    r["diff_vs_euclidean_lo"],
+                    r["diff_vs_euclidean_hi"],
+                    sign="+",
+                ),
+                interval_cell(
+                    r["diff_vs_constant"],
+                    r["diff_vs_constant_lo"],
+                    r["diff_vs_constant_hi"],
+                    sign="+",
+                ),
+            ]
+            for r in pooled.to_dict("records")
+        ]
+        header = ["method", f"test loss [{_pct(level)}]", "vs Euclidean", "vs constant"]
+        out += [markdown_table(header, rows), ""]
+        best = pooled.loc[pooled["test_loss"].idxmin()]
+        out += [f"Pooled, lowest test loss: {best['label']} ({best['test_loss']:.3f}).", ""]
     for scenario, group in losses.groupby("scenario", sort=False):
         line = f"- **{scenario}**: {selector_statement(group, level)}"
         if speedups is not None and roles is not None and scenario in roles:
