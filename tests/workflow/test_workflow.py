@@ -315,7 +315,13 @@ def test_editing_a_learner_module_reruns_exactly_its_jobs(built):
     finally:
         path.write_text(original)
     fits = {w for r, w in jobs if r in ("fit_learner", "motion_fit_learner")}
-    data = {s["data"] for n, s in motion_settings(built).items() if "adapt_budget" not in n}
+    # the default target builds every setting but the adaptation-budget sweep's cells and
+    # the MotionBenchMaker scenarios (their own target)
+    data = {
+        s["data"]
+        for n, s in motion_settings(built).items()
+        if "adapt_budget" not in n and not n.startswith("mbm/")
+    }
     assert fits == {
         f"dataset={d}, learner={lr}"
         for d in ("basic", "noisy", "edges20")
