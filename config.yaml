@@ -256,6 +256,14 @@ motion:
     plan_time_s: 1.0
     rrtconnect_cap_s: 10.0
     baselines: [lightning, fullscan]
+    # Every online comparison (this one, the difficulty levels', the MotionBenchMaker
+    # scenarios') also races the library against RRTConnect from scratch on two threads, as
+    # Lightning does (docs/online.md, "The race"): the library side tries the selector's
+    # top_k primitives in order, each adapted by the paper's rounds and, where that fails,
+    # its invalid stretches replanned with RRTConnect (mode: adapt, repair or
+    # adapt_then_repair); the first certified path wins. A race beats RRTConnect alone at
+    # the margin when the whole interval of its speedup lies above margin.
+    race: {mode: adapt_then_repair, top_k: 3, margin: 1.05}
 
 # Difficulty study (not from the paper): `snakemake --cores 2 difficulty`, apart from the
 # default run. Each level is one planar arm (n links, the rule of Arm.with_links: reach 1,

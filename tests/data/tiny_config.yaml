@@ -69,7 +69,9 @@ motion:
   timing_repeats: 1
   topk_max: 3
   scaling: {sizes: [5, 7]}
-  online: {n_problems: 9, plan_time_s: 0.2, rrtconnect_cap_s: 2.0, baselines: [lightning, fullscan]}
+  online:
+    {n_problems: 9, plan_time_s: 0.2, rrtconnect_cap_s: 2.0, baselines: [lightning, fullscan],
+     race: {mode: adapt_then_repair, top_k: 2, margin: 1.05}}
 # MotionBenchMaker (snakemake mbm; not in the default target): two scenarios, a few problems
 mbm:
   scenarios: [bookshelf_small, cage]

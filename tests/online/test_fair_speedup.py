@@ -18,8 +18,11 @@ from primsel.online.fair_speedup import (
     equal_length_rows,
     first_solution_rows,
     formula_rows,
+    geomean_ratio,
     paired_bootstrap,
+    race_rows,
     ratio_of_means,
+    ratio_of_medians,
 )
 from primsel.online.planners import run_cost_threshold
 
@@ -166,7 +169,7 @@ def test_first_solution_rows():
     pipe = _pipe([0.01, 0.01, 0.3, 2.0], fallback=[0, 0, 1, 1], success=[1, 1, 1, 0])
     rrt = _planner([0.2, 0.1, 0.3, 2.0], [1, 1, 1, 0])
     rows = first_solution_rows(pipe, rrt, n_resamples=300)
-    assert [r["problems"] for r in rows] == ["all", "both_solved"]
+    assert [r["problems"] for r in rows] == ["any_solved", "both_solved"]
     assert all(tuple(r) == COLUMNS for r in rows)
     every, both = rows
     assert every["speedup"] == pytest.approx(2.6 / 2.32)
@@ -181,6 +184,56 @@ def test_first_solution_rows():
     assert fail[0]["speedup"] == 1.0
     assert fail[1]["n_problems"] == 0 and math.isnan(fail[1]["speedup"])
     assert math.isnan(fail[1]["speedup_lo"])
+
+
+def test_problems_no_method_solved_are_left_out_of_every_ratio():
+    pipe = _pipe([0.01, 0.01, 0.3, 2.0], fallback=[0, 0, 1, 1], success=[1, 1, 1, 0])
+    rrt = _planner([0.2, 0.1, 0.3, 2.0], [1, 1, 1, 0])
+    solved = np.array([1, 1, 1, 0], bool)  # the last: nobody solved it
+    some, both = first_solution_rows(pipe, rrt, solved=solved, n_resamples=300)
+    assert some["n_problems"] == 3 and some["n_left_out"] == 1
+    assert some["speedup"] == pytest.approx(0.6 / 0.32)
+    # medians: 0.2 / 0.01; geometric mean of 20, 10, 1
+    assert some["median_speedup"] == pytest.approx(0.2 / 0.01)
+    assert some["geomean_speedup"] == pytest.approx(200.0 ** (1 / 3))
+    for key in ("speedup", "median_speedup", "geomean_speedup"):
+        assert some[f"{key}_lo"] <= some[key] <= some[f"{key}_hi"]
+
+
+def test_ratios_of_medians_and_geometric_means():
+    assert ratio_of_medians([1.0, 3.0, 10.0], [1.0, 1.0, 2.0]) == 3.0
+    assert math.isnan(ratio_of_medians([1.0], [0.0]))
+    assert geomean_ratio([1.0, 4.0], [1.0, 1.0]) == pytest.approx(2.0)
+    assert geomean_ratio([2.0, 8.0], [1.0, 4.0]) == pytest.approx(2.0)
+    assert math.isnan(geomean_ratio([0.0, 1.0], [1.0, 1.0]))
+    assert math.isnan(geomean_ratio([], []))
+
+
+def _race(total, success, won):
+    n = len(total)
+    return {
+        "problem_id": np.arange(n) + 100,
+        "total_s": np.asarray(total, float),
+        "success": np.asarray(success, bool),
+        "library_won": np.asarray(won, bool),
+    }
+
+
+def test_race_rows_report_the_library_share_and_the_margin():
+    rrt = _planner([0.2, 0.2, 0.2, 0.2, 9.0], [1, 1, 1, 1, 0])
+    solved = np.array([1, 1, 1, 1, 0], bool)
+    fast = _race([0.1, 0.1, 0.1, 0.1, 9.0], [1, 1, 1, 1, 0], [1, 1, 0, 1, 0])
+    some, both = race_rows(fast, rrt, method="m+race", solved=solved, n_resamples=300)
+    assert some["comparison"] == both["comparison"] == "race"
+    assert some["n_problems"] == 4 and some["n_left_out"] == 1
+    assert some["speedup"] == pytest.approx(2.0) and some["speedup_lo"] == pytest.approx(2.0)
+    assert some["library_win_share"] == pytest.approx(0.75)
+    assert some["beats_at_margin"] is True
+    # 3 % faster on every problem: above 1, but not by the margin
+    close = _race([0.194] * 4 + [9.0], [1, 1, 1, 1, 0], [0, 0, 0, 0, 0])
+    some, _ = race_rows(close, rrt, solved=solved, n_resamples=300)
+    assert some["speedup_lo"] > 1.0 and some["beats_at_margin"] is False
+    assert some["library_win_share"] == 0.0
 
 
 def test_equal_length_rows_count_unreached_problems_by_the_rule():

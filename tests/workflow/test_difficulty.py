@@ -177,9 +177,12 @@ def test_every_level_compares_the_pipelines_with_the_planners(study):
     for _, sub in table.groupby("level"):
         methods = set(sub["method"])
         assert {"rrtconnect", "prmstar", "prmstar_equal_length", "bitstar_equal_length"} <= methods
-        pipelines = sub[sub["fallback"].notna() & (sub["fallback"] != "")]
-        assert len(pipelines) == 6 and set(pipelines["fallback"]) == {"prmstar", "rrtconnect"}
+        pipelines = sub[sub["fallback"].isin(["prmstar", "rrtconnect"])]
+        assert len(pipelines) == 6
         assert set(pipelines["role"]) == {"metric", "predictor", "fullscan"}
+        races = sub[sub["fallback"] == "race"]
+        assert set(races["role"]) == {"metric", "predictor", "constant", "fullscan"}
+        assert races["library_win_share"].between(0.0, 1.0).all()
         assert (sub["mean_s_lo"] <= sub["mean_s"]).all() and (
             sub["mean_s"] <= sub["mean_s_hi"]
         ).all()
@@ -197,7 +200,7 @@ def test_the_crossovers_follow_the_speedup_intervals(study):
         row = speedups[
             (speedups["level"] == r["level"])
             & (speedups["comparison"] == "first_solution")
-            & (speedups["problems"] == "all")
+            & (speedups["problems"] == "any_solved")
             & (speedups["method"] == f"{r['selector']}+rrtconnect")
         ].iloc[0]
         assert r["beats_rrtconnect"] == (row["speedup_lo"] > 1.0)
@@ -206,6 +209,37 @@ def test_the_crossovers_follow_the_speedup_intervals(study):
         )
     if not cross["beats_rrtconnect"].any():
         assert "At no level does the best learned metric beat RRTConnect" in summary
+
+
+def test_the_race_verdicts_are_recomputed_from_the_saved_runs(study):
+    """Each level's races against RRTConnect alone from its online.npz: over the problems
+    some run solved, the ratio of means, the ratio of medians, the library's share, and the
+    verdict at the margin in race.csv and in the summary."""
+    work, cfg, _ = study
+    d = work / "results" / "difficulty"
+    verdicts = pd.read_csv(d / "race.csv")
+    summary = (d / "summary.md").read_text()
+    margin = cfg["motion"]["online"]["race"]["margin"]
+    for level in cfg["difficulty"]["levels"]:
+        (folder,) = (d / level).glob("seed*")
+        with np.load(folder / "online.npz") as z:
+            runs = {}
+            for key in z.files:
+                name, _, array = key.rpartition("/")
+                runs.setdefault(name, {})[array] = z[key]
+        solved = np.any([r["success"] for r in runs.values()], axis=0)
+        t_r = runs["rrtconnect"]["total_s"][solved]
+        mine = verdicts[verdicts["level"] == level].set_index("method")
+        assert set(mine.index) == {n for n in runs if n.endswith("+race")}
+        for name, row in mine.iterrows():
+            t_m = runs[name]["total_s"][solved]
+            assert row["n_left_out"] == (~solved).sum()
+            assert row["speedup"] == pytest.approx(t_r.mean() / t_m.mean(), rel=1e-5)
+            assert row["median_speedup"] == pytest.approx(np.median(t_r) / np.median(t_m), rel=1e-5)
+            won = runs[name]["library_won"][solved]
+            assert row["library_win_share"] == pytest.approx(won.mean(), rel=1e-5)
+            assert bool(row["beats_at_margin"]) == (row["speedup_lo"] > margin)
+        assert f"**{level}**:" in summary
 
 
 def test_both_optimal_planners_are_compared_at_equal_length(study):

@@ -74,14 +74,23 @@ def test_the_online_comparison_of_every_scenario(study):
     for scenario in SCENARIOS:
         rows = table[table["scenario"] == scenario].set_index("method")
         assert {"rrtconnect", "prmstar", "prmstar_equal_length"} <= set(rows.index)
-        pipelines = rows[rows["role"].isin(["metric", "predictor", "fullscan"])]
+        pipelines = rows[rows["fallback"].isin(["prmstar", "rrtconnect"])]
+        assert set(pipelines["role"]) == {"metric", "predictor", "fullscan"}
         assert len(pipelines) == 6 and (pipelines["n_problems"] == n).all()
+        races = rows[rows["fallback"] == "race"]
+        assert set(races["role"]) == {"metric", "predictor", "constant", "fullscan"}
         assert (pipelines["test_loss_lo"] <= pipelines["test_loss"] + 1e-12).all()
         timed = rows[rows["mean_s"].notna()]  # a planner run to a length no pipeline reached: none
         assert "rrtconnect" in timed.index and (timed["mean_s_lo"] <= timed["mean_s"] + 1e-12).all()
     speedups = pd.read_csv(work / "results" / "mbm" / "speedups.csv")
-    first = speedups[(speedups["comparison"] == "first_solution") & (speedups["problems"] == "all")]
+    first = speedups[
+        (speedups["comparison"] == "first_solution") & (speedups["problems"] == "any_solved")
+    ]
     assert set(first["scenario"]) == set(SCENARIOS) and (first["reference"] == "rrtconnect").all()
+    race = pd.read_csv(work / "results" / "mbm" / "race.csv")
+    assert set(race["scenario"]) == set(SCENARIOS) and (race.groupby("scenario").size() == 4).all()
+    summary = (work / "results" / "mbm" / "summary.md").read_text()
+    assert "beats RRTConnect at the margin" in summary
     planners = pd.read_csv(work / "results" / "mbm" / "planners.csv")
     measured = planners[planners["source"] == "measured here"]
     assert list(measured["scenario"]) == SCENARIOS

@@ -154,6 +154,7 @@ def test_changing_one_learner_parameter_reruns_only_its_jobs(built):
         "motion_topk",
         "scaling_table",
         "motion_online_run",
+        "motion_online_race",  # reads every model: the best learned metric may change
         "motion_online_table",
         # report rules render from the data files above
         "speedup_report",
@@ -554,6 +555,45 @@ def test_online_pipeline_runs_with_its_fallback_and_the_summary_matches_the_runs
         assert summary.at[method, "fallback_rate"] == pytest.approx(
             run["fallback_ran"].mean(), rel=1e-5
         )
+
+
+def test_the_races_are_recomputed_from_the_saved_runs(built):
+    """Every race of the main study's online stage against RRTConnect alone, recomputed
+    from race.npz and rrtconnect_online.npz over the problems some method solved."""
+    res = built / "results"
+    online = res / "motion" / "online"
+    roles = json.loads((online / "race_roles.json").read_text())
+    assert {"metric", "predictor", "constant", "fullscan"} <= set(roles)
+    with np.load(online / "race.npz") as z:
+        races = {}
+        for key in z.files:
+            name, _, array = key.rpartition("/")
+            races.setdefault(name, {})[array] = z[key]
+    assert set(races) == {f"{sel}+race" for sel in roles.values()}
+    runs = [dict(np.load(p)) for p in online.glob("*_online.npz")]
+    solved = np.any([r["success"] for r in (*runs, *races.values())], axis=0)
+    rrt = dict(np.load(online / "rrtconnect_online.npz"))
+    table = pd.read_csv(res / "tables" / "online_race.csv")
+    table = table[table["problems"] == "any_solved"].set_index("method")
+    for name, run in races.items():
+        k = TINY["motion"]["online"]["race"]["top_k"]
+        assert run["attempts"].max() <= k
+        # a library win names its primitive; a scratch win or no answer names none
+        won = run["library_won"]
+        assert (run["selected"][won] >= 0).all() and (run["selected"][~won] == -1).all()
+        assert (run["success"] == (run["winner"] > 0)).all()
+        t_r, t_m = rrt["total_s"][solved], run["total_s"][solved]
+        row = table.loc[name]
+        assert row["n_problems"] == solved.sum() and row["n_left_out"] == (~solved).sum()
+        assert row["speedup"] == pytest.approx(t_r.mean() / t_m.mean(), rel=1e-5)
+        assert row["median_speedup"] == pytest.approx(np.median(t_r) / np.median(t_m), rel=1e-5)
+        assert row["geomean_speedup"] == pytest.approx(np.exp(np.mean(np.log(t_r / t_m))), rel=1e-5)
+        assert row["library_win_share"] == pytest.approx(won[solved].mean(), rel=1e-5)
+        assert bool(row["beats_at_margin"]) == (
+            row["speedup_lo"] > TINY["motion"]["online"]["race"]["margin"]
+        )
+    md = (res / "tables" / "online.md").read_text()
+    assert "## The race" in md
 
 
 # --------------------------------------------------------------------------- intervals

@@ -129,6 +129,8 @@ TIMING_FILES = (
     "_online.npz",  # the measured online pipeline: wall times throughout
     "online.csv",
     "online_summary.csv",
+    "race.npz",  # the races: which side wins is a wall-time measurement
+    "online_race.csv",
     "online.md",
     "online.png",
     "online.pdf",

@@ -42,6 +42,7 @@ rule difficulty_table:
         planners="results/difficulty/planners.csv",
         speedups="results/difficulty/speedups.csv",
         crossovers="results/difficulty/crossovers.csv",
+        race="results/difficulty/race.csv",
         md="results/difficulty/summary.md",
         png=report(
             "results/difficulty/difficulty.png",
@@ -65,6 +66,7 @@ rule difficulty_table:
             if SETTINGS[f"difficulty/{lv}"]["data"] == SETTINGS[FIRST]["data"]
         ],
         level=INTERVALS["level"],
+        margin=MOTION["online"]["race"]["margin"],
     script:
         "../scripts/difficulty_table.py"
 
@@ -102,7 +104,8 @@ rule difficulty_online:
     priority: 10
     conda:
         ENV_FILE
-    threads: 1
+    # the races run the library and planning from scratch on two threads
+    threads: 2
     params:
         name=lambda wc: wc.level,
         group="level",
@@ -113,6 +116,7 @@ rule difficulty_online:
         fitted=FITTED,
         fullscan=MOTION["baselines"].get("fullscan", {}),
         online=DIFF.get("online", {}),
+        race=MOTION["online"]["race"],
         adapt={
             k: v for k, v in MOTION["adapt"].items() if k not in ("shards", "n_trials")
         },

@@ -44,6 +44,7 @@ rule mbm_table:
         scenarios="results/mbm/scenarios.csv",
         speedups="results/mbm/speedups.csv",
         planners="results/mbm/planners.csv",
+        race="results/mbm/race.csv",
         md="results/mbm/summary.md",
         png=report(
             "results/mbm/mbm.png",
@@ -63,6 +64,7 @@ rule mbm_table:
         level=INTERVALS["level"],
         n_resamples=INTERVALS["n_resamples"],
         interval_seed=INTERVALS["seed"],
+        margin=MOTION["online"]["race"]["margin"],
     script:
         "../scripts/mbm_table.py"
 
@@ -101,7 +103,8 @@ rule mbm_online:
     priority: 10
     conda:
         ENV_FILE
-    threads: 1
+    # the races run the library and planning from scratch on two threads
+    threads: 2
     params:
         name=lambda wc: wc.scenario,
         group="scenario",
@@ -113,6 +116,7 @@ rule mbm_online:
         fitted=FITTED,
         fullscan=MOTION["baselines"].get("fullscan", {}),
         online=MBM.get("online", {}),
+        race=MOTION["online"]["race"],
         adapt=lambda wc: STAGE["costs"][SETTINGS[f"mbm/{wc.scenario}"]["train"]][
             "adapt"
         ],

@@ -9,6 +9,7 @@ ONLINE = MOTION["online"]
 ONLINE_SEED = MOTION_SEEDS[0]
 ONLINE_DATA = setting_file(FIRST, "data", "data.npz")
 ONLINE_RUN = "results/motion/online/{method}_online.npz"
+ONLINE_RACE = "results/motion/online/race.npz"
 # method -> kind, in table order: learners, collision-count baselines (planar_arm only:
 # they count the arm's collisions), planners
 ONLINE_KIND = {
@@ -88,13 +89,53 @@ rule motion_online_run:
         "../scripts/motion_online_run.py"
 
 
+rule motion_online_race:
+    input:
+        data=ONLINE_DATA,
+        baselines=setting_file(FIRST, "data", "table3_baselines.csv"),
+        models=[setting_file(FIRST, "data", f"{m}/model.npz") for m in FITTED],
+        code=learner_code(
+            *FITTED,
+            extra=("difficulty.online", "online.study", "selection.registry", *MOTION_CODE),
+        ),
+    output:
+        run=ONLINE_RACE,
+        roles="results/motion/online/race_roles.json",
+    log:
+        "results/logs/motion/online/race.log",
+    benchmark:
+        "results/benchmarks/motion/online/race.tsv"
+    priority: 10
+    conda:
+        ENV_FILE
+    # the library side and planning from scratch race on two threads
+    threads: 2
+    params:
+        seed=ONLINE_SEED,
+        n_problems=ONLINE["n_problems"],
+        rrtconnect_cap_s=ONLINE["rrtconnect_cap_s"],
+        race=ONLINE["race"],
+        domain=MOTION_ROBOT,
+        adapt=ONLINE_ADAPT,
+        learners=config["learners"],
+        fitted=FITTED,
+        # the full scan races only where the domain counts collisions
+        require_fullscan=MOTION_HAS_ARM,
+        fullscan=MOTION["baselines"].get("fullscan", {}),
+    script:
+        "../scripts/motion_online_race.py"
+
+
 rule motion_online_table:
     input:
         runs=expand(ONLINE_RUN, method=ONLINE_METHODS),
-        code=pkg("online.stats"),
+        race=ONLINE_RACE,
+        race_roles="results/motion/online/race_roles.json",
+        code=pkg("online.stats", "online.fair_speedup"),
     output:
         csv="results/tables/online.csv",
         summary="results/tables/online_summary.csv",
+        race="results/tables/online_race.csv",
     log:
         "results/logs/tables/online.log",
     benchmark:
@@ -106,6 +147,10 @@ rule motion_online_table:
         methods=ONLINE_METHODS,
         nominal_adapt_s=MOTION["speedup"]["nominal_adapt_s"],
         nominal_plan_s=MOTION["speedup"]["nominal_plan_s"],
+        race=ONLINE["race"],
+        level=INTERVALS["level"],
+        n_resamples=INTERVALS["n_resamples"],
+        interval_seed=INTERVALS["seed"],
     script:
         "../scripts/motion_online_table.py"
 
@@ -114,8 +159,9 @@ rule motion_online_report:
     input:
         data=ONLINE_DATA,
         summary="results/tables/online_summary.csv",
+        race="results/tables/online_race.csv",
         runs=expand(ONLINE_RUN, method=ONLINE_METHODS),
-        code=pkg("report.online"),
+        code=pkg("report.online", "report.race"),
     output:
         md="results/tables/online.md",
         png=report(
@@ -139,6 +185,8 @@ rule motion_online_report:
         rrtconnect_cap_s=ONLINE["rrtconnect_cap_s"],
         nominal_adapt_s=MOTION["speedup"]["nominal_adapt_s"],
         nominal_plan_s=MOTION["speedup"]["nominal_plan_s"],
+        level=INTERVALS["level"],
+        margin=ONLINE["race"]["margin"],
     script:
         "../scripts/motion_online_report.py"
 
@@ -147,6 +195,7 @@ rule motion_online_report:
 online_targets = lambda: [
     "results/tables/online.csv",
     "results/tables/online_summary.csv",
+    "results/tables/online_race.csv",
     "results/tables/online.md",
     "results/figures/online.png",
     "results/figures/online.pdf",

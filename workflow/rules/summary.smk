@@ -16,10 +16,11 @@ rule summary:
         scaling=f"{SCALE_DIR}/table.csv",
         scaling_time=f"{SCALE_DIR}/selection_time.csv",
         online="results/tables/online_summary.csv",
+        race="results/tables/online_race.csv",
         planning=main_files("library", "planning_summary.json"),
         costs=main_files("data", "costs_summary.json"),
         sweeps=expand("results/sweeps/{name}/table.csv", name=list(SWEEPS)),
-        code=pkg("report.summary", "report.conclusions"),
+        code=pkg("report.summary", "report.conclusions", "report.race"),
     output:
         md=report(
             "results/summary.md",
@@ -38,6 +39,7 @@ rule summary:
         paper_tables={name: name.split("_")[0] for name in SYN_TABLES},
         motion_seeds=MOTION_SEEDS,
         level=INTERVALS["level"],
+        margin=MOTION["online"]["race"]["margin"],
         # sweep name -> what it varies its parameter on (as in the sweep's own table)
         sweeps={name: sweep_subject(SimpleNamespace(sweep=name)) for name in SWEEPS},
     script:

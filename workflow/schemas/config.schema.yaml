@@ -364,7 +364,7 @@ properties:
       online:
         type: object
         additionalProperties: false
-        required: [n_problems, plan_time_s, rrtconnect_cap_s, baselines]
+        required: [n_problems, plan_time_s, rrtconnect_cap_s, baselines, race]
         properties:
           n_problems: {$ref: "#/$defs/positive_int"}
           plan_time_s: {type: number, exclusiveMinimum: 0}
@@ -373,6 +373,15 @@ properties:
             type: array
             uniqueItems: true
             items: {type: string, enum: [lightning, fullscan]}
+          race:
+            type: object
+            additionalProperties: false
+            required: [mode, top_k, margin]
+            description: "the race of the library against RRTConnect, in every online comparison (main study, difficulty levels, MotionBenchMaker scenarios)"
+            properties:
+              mode: {enum: [adapt, repair, adapt_then_repair], description: "how the library side turns a primitive into a path"}
+              top_k: {$ref: "#/$defs/positive_int", description: "primitives the library side tries, best first"}
+              margin: {type: number, minimum: 1, description: "a race beats RRTConnect at the margin when the whole interval of its speedup lies above this"}
       figure2:
         type: object
         additionalProperties: false

@@ -3,6 +3,7 @@ library, online comparison and planners."""
 
 import pandas as pd
 
+from primsel.difficulty.online import race_verdicts
 from primsel.io import load_npz, read_json, write_csv, write_text
 from primsel.mbm.tables import (
     VAMP_PUBLISHED,
@@ -14,6 +15,7 @@ from primsel.mbm.tables import (
 )
 from primsel.report.mbm import mbm_markdown
 from primsel.report.plots import plot_difficulty
+from primsel.report.race import race_markdown
 from primsel.runtime import limit_threads, setup_logging
 
 log = setup_logging(snakemake.log[0])
@@ -38,6 +40,7 @@ pooled = pooled_table(
 methods = method_table(pd.concat([pd.read_csv(f) for f in inp.methods]), losses)
 speedups = pd.concat([pd.read_csv(f) for f in inp.speedups], ignore_index=True)
 roles = {s: read_json(f) for s, f in zip(names, inp.roles, strict=True)}
+races = race_verdicts(speedups, "scenario")
 planners = pd.DataFrame(
     [
         planner_row(s, read_json(plan), read_json(timing))
@@ -52,11 +55,14 @@ for out, df in (
     (snakemake.output.scenarios, scenarios),
     (snakemake.output.speedups, speedups),
     (snakemake.output.planners, planners),
+    (snakemake.output.race, races),
 ):
     write_csv(out, df)
 write_text(
     snakemake.output.md,
-    mbm_markdown(losses, scenarios, p.level, speedups, roles, planners, pooled),
+    mbm_markdown(losses, scenarios, p.level, speedups, roles, planners, pooled)
+    + "\n\n"
+    + race_markdown(races, "scenario", p.level, p.margin),
 )
 plot_difficulty(
     methods, losses, p.level, snakemake.output.png, snakemake.output.pdf, group="scenario"

@@ -9,6 +9,7 @@ import pandas as pd
 
 from primsel.io import load_npz, write_text
 from primsel.report.online import online_markdown, plot_online_times
+from primsel.report.race import race_markdown
 from primsel.runtime import limit_threads, setup_logging
 
 log = setup_logging(snakemake.log[0])
@@ -27,6 +28,9 @@ md = online_markdown(
     nominal_plan_s=p.nominal_plan_s,
     learners=p.learners,
 )
+race = pd.read_csv(snakemake.input.race)
+race = race[race["problems"] == "any_solved"].assign(study="main study")
+md += "\n\n## The race\n\n" + race_markdown(race, "study", p.level, p.margin) + "\n"
 write_text(snakemake.output.md, md)
 runs = {
     method: load_npz(path) for method, path in zip(p.methods, snakemake.input.runs, strict=True)

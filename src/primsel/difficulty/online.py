@@ -3,10 +3,15 @@
 On a level's first test problems, three selectors run the pipeline select -> adapt once ->
 plan on failure, each with both fallbacks (PRM* for the paper's 1 s, RRTConnect to its first
 solution): the best learned metric of the level (the paper's learners less random and
-Euclidean, by test loss), the best cost predictor, and the full scan. Beside them the
-planners from scratch on the same problems: RRTConnect, PRM* for 1 s, and PRM* run until it
-has a path as short as the best learned metric's pipeline (PRM* fallback) delivered
-(:func:`primsel.online.planners.run_cost_threshold`).
+Euclidean, by test loss), the best cost predictor, and the full scan. The same selectors
+and the constant choice also run the race of :mod:`primsel.online.race` (their k best
+primitives, adapted and/or repaired, against RRTConnect from scratch on a second thread).
+Beside them the planners from scratch on the same problems: RRTConnect, PRM* for 1 s, and
+PRM* run until it has a path as short as the best learned metric's pipeline (PRM* fallback)
+delivered (:func:`primsel.online.planners.run_cost_threshold`).
+
+Every speedup is taken over the problems at least one run of the level solved (a problem
+none solves within its cap says nothing about speed; :func:`solved_by_any`).
 
 The selectors are chosen by the level's test loss and measured on its first test problems,
 a subset of the problems they were chosen on: the choice favours them slightly, which
@@ -27,21 +32,31 @@ import numpy as np
 import pandas as pd
 
 from primsel.online.fair_speedup import (
+    DEFAULT_MARGIN,
     equal_length_rows,
     first_solution_rows,
     formula_rows,
     paired_bootstrap,
+    race_rows,
     ratio_of_means,
 )
 from primsel.online.pipeline import run_online
 from primsel.online.planners import run_cost_threshold, run_planner_baseline
-from primsel.selection.registry import COST_PREDICTORS
+from primsel.online.race import run_race
+from primsel.selection import load_learner
+from primsel.selection.registry import COST_PREDICTORS, make_selector
 
 #: Paper learners that learn nothing: not candidates for "the best learned metric".
 NOT_LEARNED = ("random", "euclidean")
 
 #: The selector roles of the comparison, in table order.
 ROLES = ("metric", "predictor", "fullscan")
+
+#: The selector roles that race the library against RRTConnect, in table order.
+RACE_ROLES = ("metric", "predictor", "constant", "fullscan")
+
+#: Suffix of a selector's race.
+RACE = "+race"
 
 #: The two fallbacks of every pipeline.
 FALLBACKS = ("prmstar", "rrtconnect")
@@ -51,7 +66,10 @@ EQUAL_LENGTH = "_equal_length"
 
 
 def best_selectors(
-    baselines: pd.DataFrame, learners: Sequence[str], require_fullscan: bool = True
+    baselines: pd.DataFrame,
+    learners: Sequence[str],
+    require_fullscan: bool = True,
+    strict: bool = True,
 ) -> dict[str, str]:
     """The setting's best learned metric and best cost predictor by test loss, and the scan.
 
@@ -64,34 +82,76 @@ def best_selectors(
     require_fullscan : bool
         Whether the table must have the full scan (a domain without collision counting
         has none: the roles are then the metric and the predictor).
+    strict : bool
+        Raise for a missing metric or predictor (False: leave the role out, as the main
+        study's races do when its config fits no cost predictor).
 
     Returns
     -------
     dict
-        ``metric``, ``predictor`` and (when the table has it) ``fullscan`` -> selector
-        name (ties: table order).
+        ``metric``, ``predictor`` and (when the table has them) ``constant`` and
+        ``fullscan`` -> selector name (ties: table order).
 
     Raises
     ------
     ValueError
-        If the table has no learned metric, no cost predictor, or no full scan where one
-        is required.
+        If ``strict`` and the table has no learned metric or no cost predictor, or it has
+        no full scan where one is required.
     """
     loss = dict(zip(baselines["method"], baselines["test_loss"], strict=True))
     metrics = [m for m in learners if m in loss and m not in NOT_LEARNED]
     predictors = [m for m in COST_PREDICTORS if m in loss]
-    if not metrics or not predictors or (require_fullscan and "fullscan" not in loss):
+    missing = strict and (not metrics or not predictors)
+    if missing or (require_fullscan and "fullscan" not in loss):
         raise ValueError(
             "the table needs a learned metric, a cost predictor"
             f"{' and the full scan' if require_fullscan else ''}; it has {sorted(loss)}"
         )
-    roles = {
-        "metric": min(metrics, key=lambda m: loss[m]),
-        "predictor": min(predictors, key=lambda m: loss[m]),
-    }
+    roles = {}
+    if metrics:
+        roles["metric"] = min(metrics, key=lambda m: loss[m])
+    if predictors:
+        roles["predictor"] = min(predictors, key=lambda m: loss[m])
+    if "constant" in loss:
+        roles["constant"] = "constant"
     if "fullscan" in loss:
         roles["fullscan"] = "fullscan"
     return roles
+
+
+def setting_selectors(
+    roles: Mapping[str, str],
+    models: Mapping[str, str],
+    fullscan: Mapping | None = None,
+) -> tuple[dict, dict]:
+    """The selectors of a setting's comparison: the pipelines' and the races'.
+
+    Parameters
+    ----------
+    roles : mapping
+        :func:`best_selectors`' roles.
+    models : mapping
+        Selector name -> its saved ``model.npz`` (every fitted one).
+    fullscan : mapping, optional
+        The full scan's constructor arguments.
+
+    Returns
+    -------
+    pipelines : dict
+        Name -> selector for the select -> adapt -> fallback pipelines: every role but the
+        constant choice.
+    races : dict
+        Name -> selector for the races, in :data:`RACE_ROLES` order.
+    """
+    built = {
+        sel: make_selector(sel, **(fullscan or {}))
+        if role == "fullscan"
+        else load_learner(models[sel])
+        for role, sel in roles.items()
+    }
+    pipelines = {sel: built[sel] for role, sel in roles.items() if role != "constant"}
+    races = {roles[r]: built[roles[r]] for r in RACE_ROLES if r in roles}
+    return pipelines, races
 
 
 def run_level(
@@ -108,6 +168,9 @@ def run_level(
     cost_cap_s: float,
     metric: str,
     equal_length_planners: Sequence[str] = ("prmstar",),
+    race_selectors: Mapping[str, object] | None = None,
+    race_mode: str = "adapt_then_repair",
+    race_top_k: int = 3,
     progress=None,
 ) -> dict[str, dict]:
     """Every pipeline and planner of a level on the same problems.
@@ -140,6 +203,14 @@ def run_level(
     equal_length_planners : sequence of str
         The asymptotically optimal planners run to that length (``"prmstar"``,
         ``"bitstar"``, ``"aitstar"``: :func:`run_cost_threshold`).
+    race_selectors : mapping, optional
+        Selector name -> selector, each raced against RRTConnect
+        (:func:`~primsel.online.race.run_race`, capped at ``rrtconnect_cap_s``); None: no
+        race.
+    race_mode : {"adapt", "repair", "adapt_then_repair"}
+        How a race's library side turns a primitive into a path.
+    race_top_k : int
+        The primitives a race's library side tries.
     progress : callable, optional
         ``progress(name)`` before each run.
 
@@ -147,9 +218,9 @@ def run_level(
     -------
     dict
         Run name -> per-problem arrays: ``{selector}+{fallback}`` (:func:`run_online`
-        with ``simplify=True``), ``rrtconnect`` and ``prmstar``
-        (:func:`run_planner_baseline`), ``{planner}_equal_length`` for each equal-length
-        planner (:func:`run_cost_threshold`).
+        with ``simplify=True``), ``{selector}+race`` (:func:`run_race`), ``rrtconnect``
+        and ``prmstar`` (:func:`run_planner_baseline`), ``{planner}_equal_length`` for
+        each equal-length planner (:func:`run_cost_threshold`).
     """
     ids = np.arange(len(problems))
     runs = {}
@@ -170,6 +241,22 @@ def run_level(
                 fallback=fallback,
                 simplify=True,
             )
+    for name, selector in (race_selectors or {}).items():
+        if progress is not None:
+            progress(f"{name}{RACE}")
+        runs[f"{name}{RACE}"] = run_race(
+            selector,
+            problems,
+            ids,
+            X,
+            paths,
+            domain,
+            adapt_params=adapt_params,
+            mode=race_mode,
+            top_k=race_top_k,
+            rrtconnect_cap_s=rrtconnect_cap_s,
+            seed=seed,
+        )
     for planner, limit in (("rrtconnect", rrtconnect_cap_s), ("prmstar", plan_time_s)):
         if progress is not None:
             progress(planner)
@@ -228,10 +315,11 @@ def method_rows(
     list of dict
         ``level``, ``method`` (run name), ``role`` (metric, predictor, fullscan, planner),
         ``selector``, ``fallback``, ``n_problems``, ``success``, ``fallback_rate``,
-        ``mean_s``, ``mean_s_lo``, ``mean_s_hi``, ``median_s`` and ``test_loss`` (NaN for
-        a planner). A planner run to an equal length counts its time to that length
-        (or to its cap) and succeeds where it reached it; a problem without a target is
-        left out.
+        ``mean_s``, ``mean_s_lo``, ``mean_s_hi``, ``median_s``, ``test_loss`` (NaN for
+        a planner) and ``library_win_share`` (a race: the share of problems its library
+        side won; NaN otherwise). A planner run to an equal length counts its time to that
+        length (or to its cap) and succeeds where it reached it; a problem without a target
+        is left out.
     """
     by_name = {name: role for role, name in roles.items()}
     rows = []
@@ -252,15 +340,37 @@ def method_rows(
                 "fallback": fallback,
                 "n_problems": int(t.size),
                 "success": float(ok.mean()) if ok.size else math.nan,
-                "fallback_rate": float(np.mean(run["fallback_ran"])) if fallback else math.nan,
+                "fallback_rate": (
+                    float(np.mean(run["fallback_ran"]))
+                    if fallback and "library_won" not in run
+                    else math.nan
+                ),
                 "mean_s": mean,
                 "mean_s_lo": lo,
                 "mean_s_hi": hi,
                 "median_s": float(np.median(t)) if t.size else math.nan,
                 "test_loss": float(losses.get(selector, math.nan)) if fallback else math.nan,
+                "library_win_share": (
+                    float(np.mean(run["library_won"])) if "library_won" in run else math.nan
+                ),
             }
         )
     return rows
+
+
+def solved_by_any(runs: Mapping[str, dict]) -> np.ndarray:
+    """(n,) bool: the problems at least one run solved (a path came out).
+
+    Parameters
+    ----------
+    runs : mapping
+        :func:`run_level`'s runs.
+
+    Returns
+    -------
+    numpy.ndarray
+    """
+    return np.any([np.asarray(run["success"], dtype=bool) for run in runs.values()], axis=0)
 
 
 def speedup_rows(
@@ -271,6 +381,7 @@ def speedup_rows(
     level: float = 0.9,
     n_resamples: int = 2000,
     seed: int = 0,
+    margin: float = DEFAULT_MARGIN,
 ) -> list[dict]:
     """A level's fair speedups, and each pipeline against the full scan's.
 
@@ -284,23 +395,42 @@ def speedup_rows(
         :func:`best_selectors`' roles.
     level, n_resamples, seed
         The paired bootstrap over problems.
+    margin : float
+        A race's practical margin (``beats_at_margin``: its whole interval above it).
 
     Returns
     -------
     list of dict
         :mod:`primsel.online.fair_speedup`'s rows with ``level``: (a) every pipeline
-        with the RRTConnect fallback against RRTConnect; (b) the best learned metric's
-        pipeline (PRM* fallback) against PRM* to its path length; (c) the paper's formula
-        for that pipeline; and ``comparison`` = ``"vs_fullscan"``: every pipeline against
-        the full scan's with the same fallback (speedup > 1: faster than the scan).
+        with the RRTConnect fallback, and every race, against RRTConnect; (b) the best
+        learned metric's pipeline (PRM* fallback) against PRM* to its path length; (c) the
+        paper's formula for that pipeline; and ``comparison`` = ``"vs_fullscan"``: every
+        pipeline against the full scan's with the same fallback (speedup > 1: faster than
+        the scan). The first-solution and race rows are over the problems some run solved
+        (:func:`solved_by_any`), with the others counted in ``n_left_out``.
     """
     boot = {"level": level, "n_resamples": n_resamples, "seed": seed}
     metric = roles["metric"]
+    solved = solved_by_any(runs)
     out = []
     for name in (roles[r] for r in ROLES if r in roles):
         out += first_solution_rows(
-            runs[f"{name}+rrtconnect"], runs["rrtconnect"], method=f"{name}+rrtconnect", **boot
+            runs[f"{name}+rrtconnect"],
+            runs["rrtconnect"],
+            method=f"{name}+rrtconnect",
+            solved=solved,
+            **boot,
         )
+    for name in (roles[r] for r in RACE_ROLES if r in roles):
+        if f"{name}{RACE}" in runs:
+            out += race_rows(
+                runs[f"{name}{RACE}"],
+                runs["rrtconnect"],
+                method=f"{name}{RACE}",
+                solved=solved,
+                margin=margin,
+                **boot,
+            )
     out += equal_length_rows(
         runs[f"{metric}+prmstar"],
         {
@@ -341,7 +471,7 @@ def crossovers(speedups: pd.DataFrame, roles_by_level: Mapping[str, Mapping[str,
     """Per level: does the best learned selection beat RRTConnect, and the full scan?
 
     "Beats" means the whole interval of the speedup lies above 1 (RRTConnect fallback,
-    over all problems; against the scan, with the same fallback).
+    over the problems some run solved; against the scan, with the same fallback).
 
     Parameters
     ----------
@@ -363,7 +493,7 @@ def crossovers(speedups: pd.DataFrame, roles_by_level: Mapping[str, Mapping[str,
             name = roles[role]
             a = s[
                 (s["comparison"] == "first_solution")
-                & (s["problems"] == "all")
+                & (s["problems"] == "any_solved")
                 & (s["method"] == f"{name}+rrtconnect")
             ].iloc[0]
             b = s[(s["comparison"] == "vs_fullscan") & (s["method"] == f"{name}+rrtconnect")].iloc[
@@ -387,13 +517,58 @@ def crossovers(speedups: pd.DataFrame, roles_by_level: Mapping[str, Mapping[str,
     return pd.DataFrame(rows)
 
 
+def race_verdicts(speedups: pd.DataFrame, group: str = "level") -> pd.DataFrame:
+    """Per setting and race: does it beat RRTConnect alone at the margin, and by how much
+    at the median?
+
+    Parameters
+    ----------
+    speedups : pandas.DataFrame
+        Every setting's :func:`speedup_rows` (column ``group`` names the setting).
+    group : str
+        The setting's column (``level``, ``scenario``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per race over the problems some run solved: ``group``, ``method``,
+        ``n_problems``, ``n_left_out``, the ratio of means, the ratio of medians and the
+        geometric mean of the per-problem ratios (each with ``_lo`` and ``_hi``),
+        ``beats_at_margin`` and ``library_win_share``.
+    """
+    cols = [
+        group,
+        "method",
+        "n_problems",
+        "n_left_out",
+        "speedup",
+        "speedup_lo",
+        "speedup_hi",
+        "median_speedup",
+        "median_speedup_lo",
+        "median_speedup_hi",
+        "geomean_speedup",
+        "geomean_speedup_lo",
+        "geomean_speedup_hi",
+        "beats_at_margin",
+        "library_win_share",
+    ]
+    r = speedups[(speedups["comparison"] == "race") & (speedups["problems"] == "any_solved")]
+    return r[cols].reset_index(drop=True)
+
+
 __all__ = [
     "FALLBACKS",
     "NOT_LEARNED",
+    "RACE",
+    "RACE_ROLES",
     "ROLES",
     "best_selectors",
     "crossovers",
     "method_rows",
+    "race_verdicts",
     "run_level",
+    "setting_selectors",
+    "solved_by_any",
     "speedup_rows",
 ]

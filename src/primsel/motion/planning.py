@@ -332,6 +332,8 @@ def plan(
     planner: str = "prmstar",
     cost_threshold: float | None = None,
     n_checks: int = 100_000,
+    endpoints: tuple[np.ndarray, np.ndarray] | None = None,
+    stop: Callable[[], bool] | None = None,
 ) -> PlanResult:
     """Plan start -> goal for ``problem`` with PRM* (or RRTConnect, BIT*, AIT*); numpy-only.
 
@@ -375,11 +377,19 @@ def plan(
         with it (the only cost OMPL's termination sees), as a path no longer than c
         (OMPL's test is strict, so the objective gets ``c (1 + COST_RTOL)``). Unused
         otherwise.
+    endpoints : (q_from, q_to), optional
+        Plan between these two states of ``problem`` instead of its own start and goal
+        (a repair replans one stretch of a stored path this way).
+    stop : callable, optional
+        ``stop() -> bool``, polled by RRTConnect between its iterations (with ``"time"`` or
+        ``"checks"``): True ends the search unsolved (status ``"stopped"``), e.g. when the
+        other side of a race has answered. RRTConnect only: a Python termination condition
+        deadlocks PRM*'s solution-checking thread (module docstring).
 
     Returns
     -------
     PlanResult
-        The verified path (end points set exactly to the problem's start and goal) or None;
+        The verified path (end points set exactly to the start and goal planned) or None;
         ``seconds`` is the time in ``solve``: under ``"cost"`` the time to the first
         solution within the threshold when ``threshold_reached``.
 
@@ -391,7 +401,8 @@ def plan(
         ``"checks"``; ``"vertices"``: PRM* only; ``"checks"``: RRTConnect only),
         ``n_checks < 1`` (``"checks"``), a non-positive ``time_limit_s`` (``"time"``,
         ``"cost"``), ``n_vertices < 3`` (``"vertices"``), a missing, non-finite or
-        non-positive ``cost_threshold`` (``"cost"``) or a non-positive ``resolution``.
+        non-positive ``cost_threshold`` (``"cost"``), a non-positive ``resolution`` or a
+        ``stop`` with a planner other than RRTConnect.
     """
     import ompl.base as ob
     import ompl.geometric as og
@@ -399,6 +410,8 @@ def plan(
     _check_plan_args(
         planner, termination, time_limit_s, n_vertices, cost_threshold, resolution, n_checks
     )
+    if stop is not None and planner != "rrtconnect":
+        raise ValueError(f"stop is polled by RRTConnect only, not {planner!r}")
     dim = int(space.state_dim)
     res = float(resolution)
     state_free, motion_free = space.checkers(problem, res)
@@ -410,7 +423,10 @@ def plan(
             made[0] += 1
             return checked(s1, s2)
 
-    start_q, goal_q = (np.asarray(q, dtype=np.float64) for q in space.endpoints(problem))
+    ends = space.endpoints(problem) if endpoints is None else endpoints
+    start_q, goal_q = (np.array(q, dtype=np.float64) for q in ends)
+    if start_q.shape != (dim,) or goal_q.shape != (dim,):
+        raise ValueError(f"the end points must be ({dim},) states")
     if not state_free(start_q) or not state_free(goal_q):
         return PlanResult(None, math.nan, 0, 0.0, False, False, False, "invalid start or goal")
 
@@ -439,7 +455,16 @@ def plan(
         solved = bool(pdef.hasSolution()) and pdef.getSolutionDifference() == 0.0
     elif termination == "checks":
         cap = int(n_checks)
-        ompl_planner.solve(ob.PlannerTerminationCondition(lambda: made[0] >= cap))
+        if stop is None:
+            ompl_planner.solve(ob.PlannerTerminationCondition(lambda: made[0] >= cap))
+        else:
+            ompl_planner.solve(ob.PlannerTerminationCondition(lambda: made[0] >= cap or stop()))
+        solved = bool(pdef.hasExactSolution())
+    elif stop is not None:  # RRTConnect under a time cap, stoppable
+        deadline = t0 + float(time_limit_s)
+        ompl_planner.solve(
+            ob.PlannerTerminationCondition(lambda: stop() or time.perf_counter() >= deadline)
+        )
         solved = bool(pdef.hasExactSolution())
     else:
         ompl_planner.solve(float(time_limit_s))
@@ -448,7 +473,8 @@ def plan(
     vertices = int(ompl_planner.milestoneCount()) if is_prm else 0
 
     if not solved:
-        return PlanResult(None, math.nan, vertices, seconds, False, False, False, "unsolved")
+        status = "stopped" if stop is not None and stop() else "unsolved"
+        return PlanResult(None, math.nan, vertices, seconds, False, False, False, status)
 
     og_path = pdef.getSolutionPath()
     raw = _path_array(og_path, dim)

@@ -22,8 +22,12 @@ planners  the planners: the fallback, :func:`run_planner_baseline` for planning 
 stats     the summary statistics of the runs, with paired bootstrap intervals
 study     one method on a motion study's data (:func:`run_method`, a workflow job)
 fair_speedup  speedups that do not hold by construction: first solution against first
-          solution, equal path length, the paper's formula; with intervals (the
-          difficulty study's comparison uses them)
+          solution, equal path length, the paper's formula, the race against RRTConnect;
+          with intervals (the difficulty and MotionBenchMaker comparisons use them)
+repair    Lightning's repair: the blocked stretches of a stored path replanned with
+          RRTConnect, every other waypoint kept, then shortcut and certified
+race      the library side (top k, adapted and/or repaired) against RRTConnect from
+          scratch on two threads; the first certified path wins
 
 The Markdown and the figure of the results are in :mod:`primsel.report.online`.
 """

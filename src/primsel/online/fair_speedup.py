@@ -73,7 +73,19 @@ COLUMNS = (
     "unreached_rule",
     "lower_bound",
     "fallback_rate",
+    "n_left_out",
+    "median_speedup",
+    "median_speedup_lo",
+    "median_speedup_hi",
+    "geomean_speedup",
+    "geomean_speedup_lo",
+    "geomean_speedup_hi",
+    "library_win_share",
+    "beats_at_margin",
 )
+
+#: The practical margin of a race's first-solution speedup: the whole interval above it.
+DEFAULT_MARGIN = 1.05
 
 
 def ratio_of_means(num, den) -> float:
@@ -93,6 +105,46 @@ def ratio_of_means(num, den) -> float:
     if num.size == 0 or den.size == 0 or den.mean() == 0.0:
         return math.nan
     return float(num.mean() / den.mean())
+
+
+def ratio_of_medians(num, den) -> float:
+    """median(num) / median(den); NaN for empty arrays or a zero median denominator.
+
+    Parameters
+    ----------
+    num, den : (n,) array_like
+        Per-problem values.
+
+    Returns
+    -------
+    float
+    """
+    num = np.asarray(num, dtype=np.float64)
+    den = np.asarray(den, dtype=np.float64)
+    if num.size == 0 or den.size == 0:
+        return math.nan
+    d = float(np.median(den))
+    return math.nan if d == 0.0 else float(np.median(num)) / d
+
+
+def geomean_ratio(num, den) -> float:
+    """The geometric mean of the per-problem ratios num / den; NaN for empty arrays or a
+    non-positive value.
+
+    Parameters
+    ----------
+    num, den : (n,) array_like
+        Per-problem values on the same problems.
+
+    Returns
+    -------
+    float
+    """
+    num = np.asarray(num, dtype=np.float64)
+    den = np.asarray(den, dtype=np.float64)
+    if num.size == 0 or np.any(num <= 0.0) or np.any(den <= 0.0):
+        return math.nan
+    return float(np.exp(np.mean(np.log(num) - np.log(den))))
 
 
 def paired_bootstrap(
@@ -155,6 +207,8 @@ def _row(**cols) -> dict:
     text = {"comparison", "problems", "method", "reference", "unreached_rule"}
     base = {c: ("" if c in text else math.nan) for c in COLUMNS}
     base["lower_bound"] = False
+    base["beats_at_margin"] = False
+    base["n_left_out"] = 0
     unknown = set(cols) - set(COLUMNS)
     if unknown:
         raise KeyError(f"unknown columns {sorted(unknown)}")
@@ -162,9 +216,12 @@ def _row(**cols) -> dict:
 
 
 def _speedup_cols(t_method, t_ref, **boot) -> dict:
-    """n_problems, the two means, the speedup mean(t_ref) / mean(t_method) and its
-    interval."""
+    """n_problems, the two means, the speedup mean(t_ref) / mean(t_method), the ratio of
+    medians and the geometric mean of the per-problem ratios, each with its interval (one
+    resampling of the problems for all three)."""
     lo, hi = paired_bootstrap([t_ref, t_method], ratio_of_means, **boot)
+    mlo, mhi = paired_bootstrap([t_ref, t_method], ratio_of_medians, **boot)
+    glo, ghi = paired_bootstrap([t_ref, t_method], geomean_ratio, **boot)
     return {
         "n_problems": int(t_method.size),
         "method_mean_s": float(t_method.mean()) if t_method.size else math.nan,
@@ -172,7 +229,23 @@ def _speedup_cols(t_method, t_ref, **boot) -> dict:
         "speedup": ratio_of_means(t_ref, t_method),
         "speedup_lo": lo,
         "speedup_hi": hi,
+        "median_speedup": ratio_of_medians(t_ref, t_method),
+        "median_speedup_lo": mlo,
+        "median_speedup_hi": mhi,
+        "geomean_speedup": geomean_ratio(t_ref, t_method),
+        "geomean_speedup_lo": glo,
+        "geomean_speedup_hi": ghi,
     }
+
+
+def _solved_mask(solved, n: int) -> np.ndarray:
+    """The problems at least one method solved (all of them when ``solved`` is None)."""
+    if solved is None:
+        return np.ones(n, dtype=bool)
+    solved = np.asarray(solved, dtype=bool)
+    if solved.shape != (n,):
+        raise ValueError(f"solved must have shape ({n},), got {solved.shape}")
+    return solved
 
 
 def _times(run: dict, key: str, name: str) -> np.ndarray:
@@ -206,6 +279,7 @@ def first_solution_rows(
     rrtconnect: dict,
     *,
     method: str = "pipeline_rrtconnect",
+    solved=None,
     level: float = DEFAULT_LEVEL,
     n_resamples: int = 2000,
     seed: int = 0,
@@ -222,17 +296,22 @@ def first_solution_rows(
         ``total_s``, ``success``.
     method : str
         The pipeline's name in the rows.
+    solved : (n,) bool array, optional
+        The problems at least one method of the comparison solved; the others say nothing
+        about speed and are left out of every row (counted in ``n_left_out``). None: all.
     level, n_resamples, seed
         As in :func:`paired_bootstrap`.
 
     Returns
     -------
     list of dict
-        Rows of :data:`COLUMNS`, ``comparison`` = ``"first_solution"``: over all problems
-        (each method pays its own give-up time, RRTConnect's cap, on a problem it cannot
-        solve) and over those both solved (``problems`` = ``"all"``, ``"both_solved"``).
+        Rows of :data:`COLUMNS`, ``comparison`` = ``"first_solution"``: over the problems
+        some method solved (each method pays its own give-up time, RRTConnect's cap, on a
+        problem it cannot solve) and over those both solved (``problems`` =
+        ``"any_solved"``, ``"both_solved"``).
     """
-    _check_same({method: pipeline, "rrtconnect": rrtconnect})
+    n = _check_same({method: pipeline, "rrtconnect": rrtconnect})
+    some = _solved_mask(solved, n)
     t_p = _finite(_times(pipeline, "total_s", method), method)
     t_r = _finite(_times(rrtconnect, "total_s", "rrtconnect"), "rrtconnect")
     ok_p = np.asarray(pipeline["success"], dtype=bool)
@@ -240,7 +319,7 @@ def first_solution_rows(
     fb = np.asarray(pipeline["fallback_ran"], dtype=bool)
     boot = {"level": level, "n_resamples": n_resamples, "seed": seed}
     rows = []
-    for label, keep in (("all", np.ones_like(ok_p)), ("both_solved", ok_p & ok_r)):
+    for label, keep in (("any_solved", some), ("both_solved", some & ok_p & ok_r)):
         rows.append(
             _row(
                 comparison="first_solution",
@@ -251,8 +330,70 @@ def first_solution_rows(
                 method_success_rate=float(ok_p[keep].mean()) if keep.any() else math.nan,
                 reference_success_rate=float(ok_r[keep].mean()) if keep.any() else math.nan,
                 fallback_rate=float(fb[keep].mean()) if keep.any() else math.nan,
+                n_left_out=int((~some).sum()),
             )
         )
+    return rows
+
+
+def race_rows(
+    race: dict,
+    rrtconnect: dict,
+    *,
+    method: str = "race",
+    solved=None,
+    margin: float = DEFAULT_MARGIN,
+    level: float = DEFAULT_LEVEL,
+    n_resamples: int = 2000,
+    seed: int = 0,
+) -> list[dict]:
+    """(a) A race of the library against RRTConnect, against RRTConnect alone.
+
+    Parameters
+    ----------
+    race : dict of (n,) arrays
+        :func:`primsel.online.race.run_race`: ``problem_id``, ``total_s`` (to both sides
+        joined), ``success``, ``library_won``.
+    rrtconnect : dict of (n,) arrays
+        ``run_planner_baseline(..., "rrtconnect")`` on the same problems.
+    method : str
+        The race's name in the rows.
+    solved : (n,) bool array, optional
+        The problems some method solved (as :func:`first_solution_rows`).
+    margin : float
+        The practical margin: ``beats_at_margin`` is True when the whole interval of the
+        ratio of means lies above it.
+    level, n_resamples, seed
+        As in :func:`paired_bootstrap`.
+
+    Returns
+    -------
+    list of dict
+        :func:`first_solution_rows`' two rows, ``comparison`` = ``"race"``, with
+        ``library_win_share`` (the share of the set's problems the library side won) and
+        ``beats_at_margin``.
+    """
+    n = _check_same({method: race, "rrtconnect": rrtconnect})
+    won = np.asarray(race["library_won"], dtype=bool)
+    if won.shape != (n,):
+        raise ValueError(f"{method}['library_won'] must have shape ({n},)")
+    rows = first_solution_rows(
+        {**race, "fallback_ran": np.ones(n, dtype=bool)},
+        rrtconnect,
+        method=method,
+        solved=solved,
+        level=level,
+        n_resamples=n_resamples,
+        seed=seed,
+    )
+    some = _solved_mask(solved, n)
+    ok_p = np.asarray(race["success"], dtype=bool)
+    ok_r = np.asarray(rrtconnect["success"], dtype=bool)
+    for row, keep in zip(rows, (some, some & ok_p & ok_r), strict=True):
+        row["comparison"] = "race"
+        row["fallback_rate"] = math.nan
+        row["library_win_share"] = float(won[keep].mean()) if keep.any() else math.nan
+        row["beats_at_margin"] = bool(row["speedup_lo"] > margin)
     return rows
 
 
@@ -448,10 +589,14 @@ def formula_rows(
 __all__ = [
     "COLUMNS",
     "DEFAULT_LEVEL",
+    "DEFAULT_MARGIN",
     "UNREACHED_RULES",
     "equal_length_rows",
     "first_solution_rows",
     "formula_rows",
+    "geomean_ratio",
     "paired_bootstrap",
+    "race_rows",
     "ratio_of_means",
+    "ratio_of_medians",
 ]

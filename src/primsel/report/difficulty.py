@@ -96,7 +96,7 @@ def fair_speedup_rows(speedups: pd.DataFrame, crossovers: pd.DataFrame) -> list[
             continue
         if not str(r["method"]).startswith(f"{name}+"):
             continue
-        if r["problems"] not in ("all", "with_target"):
+        if r["problems"] not in ("all", "any_solved", "with_target"):
             continue
         bound = ">= " if r.get("lower_bound") in (True, "True") else ""
         rate = r.get("reference_success_rate")

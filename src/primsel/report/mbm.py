@@ -70,7 +70,7 @@ def speedup_statement(speedups: pd.DataFrame, roles: dict, level: float) -> str:
     metric = roles["metric"]
     first = speedups[
         (speedups["comparison"] == "first_solution")
-        & (speedups["problems"] == "all")
+        & (speedups["problems"] == "any_solved")
         & (speedups["method"] == f"{metric}+rrtconnect")
     ]
     parts = [

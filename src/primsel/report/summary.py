@@ -18,6 +18,7 @@ from primsel.report.conclusions import (
     synthetic_conclusions,
 )
 from primsel.report.motion_run import costs_statement, library_statement
+from primsel.report.race import race_markdown
 from primsel.report.sweeps import sweep_ordering_markdown
 from primsel.report.tables import (
     DATASET_LABELS,
@@ -110,6 +111,10 @@ class RunTables:
         ``sweeps/library_size/selection_time.csv``.
     online : pandas.DataFrame
         ``tables/online_summary.csv``.
+    race : pandas.DataFrame, optional
+        ``tables/online_race.csv`` (the races against RRTConnect alone).
+    margin : float
+        The races' practical margin (``motion.online.race.margin``).
     motion_runs : dict
         Per motion seed: ``{"planning": planning_summary.json, "costs": costs_summary.json,
         "files": their paths below results/}`` (the summary links the files).
@@ -131,6 +136,8 @@ class RunTables:
     scaling: pd.DataFrame
     scaling_time: pd.DataFrame
     online: pd.DataFrame
+    race: pd.DataFrame | None = None
+    margin: float = 1.05
     motion_runs: dict[int, dict] = field(default_factory=dict)
     sweeps: list[Sweep] = field(default_factory=list)
     level: float = 0.9
@@ -440,6 +447,9 @@ def _online_section(run: RunTables) -> str:
         )
     else:
         body += f"\nPRM* solved all {n_all} problems.\n"
+    if run.race is not None and len(run.race):
+        race = run.race[run.race["problems"] == "any_solved"].assign(study="main study")
+        body += "\n" + race_markdown(race, "study", run.level, run.margin) + "\n"
     return _section(
         "## The measured online pipeline (not from the paper)",
         f"Wall time per problem on {n_all} test problems (a measurement): each selector picks "
@@ -449,6 +459,7 @@ def _online_section(run: RunTables) -> str:
         [
             "tables/online_summary.csv",
             "tables/online.csv",
+            "tables/online_race.csv",
             "tables/online.md",
             "figures/online.png",
         ],

@@ -109,6 +109,16 @@ def count_invalid_states_q(Q, offsets, candidates, lengths, cx, cy, r2, link_obs
         out[c] = n
 
 
+def _best(cand: np.ndarray, counts: np.ndarray, ranked: bool) -> tuple:
+    """The candidate with the fewest invalid states (the first minimum: candidates are
+    increasing) and its count; with ``ranked`` every candidate by increasing count."""
+    if ranked:
+        order = np.argsort(counts, kind="stable")
+        return cand[order], np.asarray(counts)[order]
+    best = int(np.argmin(counts))
+    return int(cand[best]), int(counts[best])
+
+
 class CollisionCountSelector:
     """Retrieve the stored path with the fewest invalid states in the new problem.
 
@@ -220,7 +230,8 @@ class CollisionCountSelector:
         problems: Sequence[Problem],
         arm: Arm | PlanarArmDomain,
         query_ids: Sequence[int] | None = None,
-    ) -> Callable[[int], tuple[int, int]]:
+        ranked: bool = False,
+    ) -> Callable[[int], tuple]:
         """Do the untimed set-up of a selection and return its per-query step.
 
         Densifies the library, draws every query's candidates and loads the compiled
@@ -237,18 +248,21 @@ class CollisionCountSelector:
             or the planar-arm domain of it; another motion domain raises ``ValueError``.
         query_ids : sequence of int, optional
             Stable ids keying Lightning's candidate draw, one per problem (default 0..n-1).
+        ranked : bool
+            Return every candidate in order instead of the best one (a race's top k).
 
         Returns
         -------
         query : callable
             ``query(i) -> (index, invalid_count)`` for problem ``i``: its obstacle tables,
             the invalid-state counts of its candidates and the argmin (the timed part of
-            :meth:`select_problems`).
+            :meth:`select_problems`); with ``ranked``, ``query(i) -> (indices, counts)``,
+            the candidates by increasing count (ties: lower index first).
         """
         problems = list(problems)
         n = len(problems)
         if not isinstance(arm, Arm | PlanarArmDomain) and hasattr(arm, "invalid_state_counter"):
-            return self._prepare_domain(paths, problems, arm, query_ids)
+            return self._prepare_domain(paths, problems, arm, query_ids, ranked)
         arm = arm_of(arm, f"selector {self.name}")
         for i, p in enumerate(problems):
             if not isinstance(p, Problem):
@@ -277,12 +291,11 @@ class CollisionCountSelector:
             cand = cand_lists[i]
             counts = np.empty(cand.shape[0], dtype=np.int64)
             count(Q, offsets, cand, lengths, *tables, counts)
-            best = int(np.argmin(counts))  # first minimum; candidates are increasing
-            return int(cand[best]), int(counts[best])
+            return _best(cand, counts, ranked)
 
         return query
 
-    def _prepare_domain(self, paths, problems, domain, query_ids):
+    def _prepare_domain(self, paths, problems, domain, query_ids, ranked=False):
         """:meth:`prepare` for a domain that counts with its ``invalid_state_counter``."""
         if isinstance(paths, np.ndarray) or len(paths) == 0 or any(p is None for p in paths):
             raise ValueError("paths must be a non-empty sequence of waypoint arrays, none None")
@@ -296,9 +309,7 @@ class CollisionCountSelector:
 
         def query(i: int) -> tuple[int, int]:
             cand = cand_lists[i]
-            counts = count(problems[i], cand)
-            best = int(np.argmin(counts))  # first minimum; candidates are increasing
-            return int(cand[best]), int(counts[best])
+            return _best(cand, count(problems[i], cand), ranked)
 
         return query
 

@@ -1,0 +1,147 @@
+"""The race's overhead where the library can never win, and what two threads buy.
+
+Not from the paper (docs/online.md, "The race"). On ``--problems`` problems of the study's
+sampler (the 4-link arm), three things are timed in one run, so machine speed cancels:
+
+1. **Two threads.** RRTConnect from scratch on every problem twice in a row on one thread,
+   then the same two passes at once on two threads: ``sequential / threaded`` near 2 means
+   the planners run in parallel (the compiled checks and OMPL's C++ outside the interpreter
+   lock), near 1 that the lock serialises them.
+2. **Scratch alone**: RRTConnect from scratch per problem (``plan`` with a stop that never
+   fires, as the race's scratch side runs it), time to its first certified path.
+3. **The race where the library never wins**, against that: ``race`` with the same scratch
+   side and a library side that never answers, either at once (``idle``: the race's own
+   cost, threads started and joined) or by checking configurations with the domain's
+   compiled check until it is stopped (``busy``: a library side that competes for the
+   interpreter lock and a core all the time, the worst case for the scratch side).
+
+The bound (stated, and checked here only; the suite never asserts a time): the race's
+median time is at most ``--bound`` times scratch alone's median plus 1 ms.
+
+Usage::
+
+    .venv/bin/python benchmarks/bench_race.py [--problems 60] [--repeats 3] [--bound 1.5]
+
+Prints each mode's median and mean time per problem and its ratio to scratch alone, and
+exits non-zero if the bound is broken.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import threading
+import time
+
+import numpy as np
+
+from primsel.motion.arm import DEFAULT_ARM
+from primsel.motion.planar_arm import PlanarArmDomain, ProblemSampler
+from primsel.motion.planning import plan
+from primsel.online.planners import plan_seed
+from primsel.online.race import race
+
+
+def scratch_side(problem, domain, seed: int, cap_s: float):
+    def side(stop):
+        r = plan(
+            problem,
+            domain,
+            seed=seed,
+            termination="time",
+            time_limit_s=cap_s,
+            planner="rrtconnect",
+            stop=stop,
+        )
+        return r.path if r.solved else None
+
+    return side
+
+
+def busy_side(problem, domain):
+    """Checks configurations with the compiled check until stopped; never answers."""
+    state_free, _ = domain.checkers(problem, 0.05)
+    g = np.random.default_rng(0)
+    qs = g.uniform(-np.pi, np.pi, size=(256, domain.state_dim))
+
+    def side(stop):
+        i = 0
+        while not stop():
+            state_free(qs[i % 256])
+            i += 1
+        return None
+
+    return side
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--problems", type=int, default=60)
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--cap", type=float, default=2.0, help="RRTConnect's cap (s)")
+    ap.add_argument("--bound", type=float, default=1.5)
+    args = ap.parse_args()
+
+    domain = PlanarArmDomain.for_arm(DEFAULT_ARM)
+    problems = ProblemSampler().sample_many(0, "bench-race", range(args.problems))
+    seeds = [plan_seed(0, i) for i in range(args.problems)]
+    # warm the compiled checks and OMPL
+    race({"s": scratch_side(problems[0], domain, 1, args.cap), "b": busy_side(problems[0], domain)})
+
+    def one_pass():
+        for p, s in zip(problems, seeds, strict=True):
+            plan(p, domain, seed=s, time_limit_s=args.cap, planner="rrtconnect")
+
+    t = time.perf_counter()
+    one_pass()
+    one_pass()
+    sequential = time.perf_counter() - t
+    threads = [threading.Thread(target=one_pass) for _ in range(2)]
+    t = time.perf_counter()
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    threaded = time.perf_counter() - t
+    print(
+        f"two RRTConnect passes: sequential {sequential:.3f} s, two threads {threaded:.3f} s, "
+        f"ratio {sequential / threaded:.2f}"
+    )
+
+    modes = {
+        "scratch alone": lambda p, s: {"scratch": scratch_side(p, domain, s, args.cap)},
+        "race, idle library": lambda p, s: {
+            "library": lambda stop: None,
+            "scratch": scratch_side(p, domain, s, args.cap),
+        },
+        "race, busy library": lambda p, s: {
+            "library": busy_side(p, domain),
+            "scratch": scratch_side(p, domain, s, args.cap),
+        },
+    }
+    times = {m: np.zeros((args.repeats, args.problems)) for m in modes}
+    for rep in range(args.repeats):
+        for i, (p, s) in enumerate(zip(problems, seeds, strict=True)):
+            for m, sides in modes.items():  # interleaved: a load change hits every mode
+                out = race(sides(p, s))
+                if out.winner not in (None, "scratch"):
+                    raise RuntimeError(f"{m}: the library side answered")
+                times[m][rep, i] = out.total_s
+    base = np.median(times["scratch alone"], axis=0)
+    ok = True
+    for m, t in times.items():
+        per_problem = np.median(t, axis=0)  # the median over repeats, per problem
+        med, mean = float(np.median(per_problem)), float(per_problem.mean())
+        ratio = med / float(np.median(base))
+        print(
+            f"{m:20s} median {med * 1e3:8.3f} ms  mean {mean * 1e3:8.3f} ms  "
+            f"median ratio to scratch alone {ratio:.3f}"
+        )
+        if med > args.bound * float(np.median(base)) + 1e-3:
+            ok = False
+    print(f"bound: median <= {args.bound} x scratch alone's + 1 ms: {'holds' if ok else 'BROKEN'}")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
