@@ -3,20 +3,26 @@
 Not from the paper (docs/online.md, "The race"). On ``--problems`` problems of the study's
 sampler (the 4-link arm), three things are timed in one run, so machine speed cancels:
 
-1. **Two threads.** RRTConnect from scratch on every problem twice in a row on one thread,
-   then the same two passes at once on two threads: ``sequential / threaded`` near 2 means
-   the planners run in parallel (the compiled checks and OMPL's C++ outside the interpreter
-   lock), near 1 that the lock serialises them.
+1. **Two threads.** RRTConnect from scratch on every problem it solves, twice in a row on
+   one thread, then the same two passes at once on two threads: ``sequential / threaded``
+   near 2 means the planners run in parallel (the compiled checks and OMPL's C++ outside
+   the interpreter lock), near 1 that the lock serialises them.
 2. **Scratch alone**: RRTConnect from scratch per problem (``plan`` with a stop that never
    fires, as the race's scratch side runs it), time to its first certified path.
 3. **The race where the library never wins**, against that: ``race`` with the same scratch
    side and a library side that never answers, either at once (``idle``: the race's own
    cost, threads started and joined) or by checking configurations with the domain's
-   compiled check until it is stopped (``busy``: a library side that competes for the
-   interpreter lock and a core all the time, the worst case for the scratch side).
+   compiled check until it is stopped or reaches the cap (``busy``: a library side that
+   competes for the interpreter lock and a core all the time, the worst case for the
+   scratch side), or by adapting the straight start-goal path trial after trial
+   (``adapting``: a library whose primitives all fail, its time in the compiled trial loop,
+   which releases the interpreter lock, as the race's library side spends it).
 
-The bound (stated, and checked here only; the suite never asserts a time): the race's
-median time is at most ``--bound`` times scratch alone's median plus 1 ms.
+The bound (stated, and checked here only; the suite never asserts a time): with an idle
+library side the race's median time is at most ``--bound`` times scratch alone's median
+plus 1 ms. The adapting and busy sides' ratios are printed as the worst cases, a library
+side that never stops working before the cap: the two sides share one interpreter for the
+Python between their compiled calls.
 
 Usage::
 
@@ -38,6 +44,7 @@ import numpy as np
 from primsel.motion.arm import DEFAULT_ARM
 from primsel.motion.planar_arm import PlanarArmDomain, ProblemSampler
 from primsel.motion.planning import plan
+from primsel.online import race as race_module
 from primsel.online.planners import plan_seed
 from primsel.online.race import race
 
@@ -58,17 +65,47 @@ def scratch_side(problem, domain, seed: int, cap_s: float):
     return side
 
 
-def busy_side(problem, domain):
-    """Checks configurations with the compiled check until stopped; never answers."""
+def busy_side(problem, domain, cap_s: float):
+    """Checks configurations with the compiled check until stopped or at the cap (as the
+    race's library side gives up there); never answers."""
     state_free, _ = domain.checkers(problem, 0.05)
     g = np.random.default_rng(0)
     qs = g.uniform(-np.pi, np.pi, size=(256, domain.state_dim))
 
     def side(stop):
+        t_end = time.perf_counter() + cap_s
         i = 0
-        while not stop():
+        while not stop() and time.perf_counter() < t_end:
             state_free(qs[i % 256])
             i += 1
+        return None
+
+    return side
+
+
+def adapting_side(problem, domain, cap_s: float):
+    """Adapts the straight start-goal path by the paper's rounds, trial after trial, until
+    stopped or at the cap, and never answers: a library side whose primitives all fail,
+    spending its time in the compiled trial loop as the race's does."""
+    start, goal = domain.endpoints(problem)
+    straight = np.stack([start, goal])
+    params = domain.adapt_params()
+
+    def side(stop):
+        t_end = time.perf_counter() + cap_s
+        trial = 0
+        while not stop() and time.perf_counter() < t_end:
+            domain.adapt_once(
+                straight,
+                problem,
+                seed=0,
+                stream="bench-race",
+                problem_id=0,
+                primitive_id=0,
+                trial=trial,
+                params=params,
+            )
+            trial += 1
         return None
 
     return side
@@ -80,16 +117,37 @@ def main() -> int:
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--cap", type=float, default=2.0, help="RRTConnect's cap (s)")
     ap.add_argument("--bound", type=float, default=1.5)
+    ap.add_argument(
+        "--switch-interval",
+        type=float,
+        default=None,
+        help="the race's thread switch interval (s; default: the race's own)",
+    )
     args = ap.parse_args()
+    if args.switch_interval is not None:
+        race_module.SWITCH_INTERVAL_S = args.switch_interval
+    print(f"thread switch interval during a race: {race_module.SWITCH_INTERVAL_S * 1e3:g} ms")
 
     domain = PlanarArmDomain.for_arm(DEFAULT_ARM)
     problems = ProblemSampler().sample_many(0, "bench-race", range(args.problems))
     seeds = [plan_seed(0, i) for i in range(args.problems)]
     # warm the compiled checks and OMPL
-    race({"s": scratch_side(problems[0], domain, 1, args.cap), "b": busy_side(problems[0], domain)})
+    race(
+        {
+            "s": scratch_side(problems[0], domain, 1, args.cap),
+            "b": busy_side(problems[0], domain, args.cap),
+        }
+    )
+    # the two-thread pass takes the problems RRTConnect solves: the same work either way
+    # (seeded, to the first solution), where a capped problem would time the cap
+    solved = [
+        (p, s)
+        for p, s in zip(problems, seeds, strict=True)
+        if plan(p, domain, seed=s, time_limit_s=args.cap, planner="rrtconnect").solved
+    ]
 
     def one_pass():
-        for p, s in zip(problems, seeds, strict=True):
+        for p, s in solved:
             plan(p, domain, seed=s, time_limit_s=args.cap, planner="rrtconnect")
 
     t = time.perf_counter()
@@ -104,8 +162,8 @@ def main() -> int:
         th.join()
     threaded = time.perf_counter() - t
     print(
-        f"two RRTConnect passes: sequential {sequential:.3f} s, two threads {threaded:.3f} s, "
-        f"ratio {sequential / threaded:.2f}"
+        f"two RRTConnect passes over the {len(solved)} solved problems: sequential "
+        f"{sequential:.3f} s, two threads {threaded:.3f} s, ratio {sequential / threaded:.2f}"
     )
 
     modes = {
@@ -114,11 +172,16 @@ def main() -> int:
             "library": lambda stop: None,
             "scratch": scratch_side(p, domain, s, args.cap),
         },
+        "race, adapting library": lambda p, s: {
+            "library": adapting_side(p, domain, args.cap),
+            "scratch": scratch_side(p, domain, s, args.cap),
+        },
         "race, busy library": lambda p, s: {
-            "library": busy_side(p, domain),
+            "library": busy_side(p, domain, args.cap),
             "scratch": scratch_side(p, domain, s, args.cap),
         },
     }
+    bounded = ("race, idle library",)
     times = {m: np.zeros((args.repeats, args.problems)) for m in modes}
     for rep in range(args.repeats):
         for i, (p, s) in enumerate(zip(problems, seeds, strict=True)):
@@ -137,9 +200,12 @@ def main() -> int:
             f"{m:20s} median {med * 1e3:8.3f} ms  mean {mean * 1e3:8.3f} ms  "
             f"median ratio to scratch alone {ratio:.3f}"
         )
-        if med > args.bound * float(np.median(base)) + 1e-3:
+        if m in bounded and med > args.bound * float(np.median(base)) + 1e-3:
             ok = False
-    print(f"bound: median <= {args.bound} x scratch alone's + 1 ms: {'holds' if ok else 'BROKEN'}")
+    print(
+        f"bound ({', '.join(bounded)}): median <= {args.bound} x scratch alone's + 1 ms: "
+        f"{'holds' if ok else 'BROKEN'}"
+    )
     return 0 if ok else 1
 
 

@@ -229,7 +229,8 @@ def motion_steps(a, b, lengths, cx, cy, r2, link_obs, link_cnt):
     return _advance(a, b, dk, lengths, cx, cy, r2, link_obs, link_cnt, rate, dk, q)
 
 
-@numba.njit(cache=True)
+# nogil: the other side of a race (primsel.online.race) runs meanwhile
+@numba.njit(cache=True, nogil=True)
 def motion_certified(a, b, lengths, cx, cy, r2, link_obs, link_cnt):
     """True when the straight joint-space motion a->b provably collides with no disc.
 
@@ -257,7 +258,8 @@ def motion_certified(a, b, lengths, cx, cy, r2, link_obs, link_cnt):
     return motion_steps(a, b, lengths, cx, cy, r2, link_obs, link_cnt) >= 0
 
 
-@numba.njit(cache=True)
+# nogil: the other side of a race (primsel.online.race) runs meanwhile
+@numba.njit(cache=True, nogil=True)
 def path_certified(path, lengths, cx, cy, r2, link_obs, link_cnt):
     """True when every segment of the waypoint path is certified (:func:`motion_certified`).
 

@@ -22,14 +22,17 @@ planner iteration.
 
 Times are wall clock from before the threads start until both have joined: selection,
 checks, thread start and stop are all inside. Which side wins depends on the machine's
-timing, so the winner and the path are measurements, not reproducible numbers; on two
-cores each side has its own core for the compiled checks, and shares the interpreter lock
-for the Python between them (``docs/online.md``).
+timing, so the winner and the path are measurements, not reproducible numbers. On two
+cores each side has a core for its longer compiled calls (the adaptation trial and the
+motion certificates release the interpreter lock), and the two share the lock for the
+Python between them, with a short switch interval while they race
+(:data:`SWITCH_INTERVAL_S`; ``docs/online.md``).
 """
 
 from __future__ import annotations
 
 import math
+import sys
 import threading
 import time
 from collections.abc import Callable, Mapping, Sequence
@@ -44,6 +47,12 @@ from primsel.online.repair import REPAIR_MODES, repair_path
 
 #: The sides of :func:`run_race`, in the order of their codes in ``winner`` (0: neither).
 SIDES = ("library", "scratch")
+
+#: The interpreter's thread switch interval during a race (s; Python's default is 5 ms).
+#: Both sides run Python between their compiled calls, so a side waiting for the
+#: interpreter lock waits up to one interval each time: ``benchmarks/bench_race.py``
+#: measures the scratch side's slowdown beside a busy library side at both settings.
+SWITCH_INTERVAL_S = 0.0005
 
 
 @dataclass(frozen=True)
@@ -106,16 +115,21 @@ def race(sides: Mapping[str, Callable[[Callable[[], bool]], Any]]) -> RaceOutcom
                     first.update(name=name, answer=answer, t=now)
                     stopped.set()
 
-    t0 = time.perf_counter()
-    threads = [
-        threading.Thread(target=run, args=(name, side), name=f"race-{name}", daemon=True)
-        for name, side in sides.items()
-    ]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    t_end = time.perf_counter()
+    previous = sys.getswitchinterval()
+    sys.setswitchinterval(SWITCH_INTERVAL_S)
+    try:
+        t0 = time.perf_counter()
+        threads = [
+            threading.Thread(target=run, args=(name, side), name=f"race-{name}", daemon=True)
+            for name, side in sides.items()
+        ]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        t_end = time.perf_counter()
+    finally:
+        sys.setswitchinterval(previous)
     if errors:
         raise errors[0]
     if "name" not in first:

@@ -285,7 +285,8 @@ def _ends_collide(robot, scene, C, n):
     return seam.config_collides(robot, scene, C[0]) or seam.config_collides(robot, scene, C[n - 1])
 
 
-@numba.njit(cache=True)
+# nogil: the other side of a race (primsel.online.race) runs meanwhile
+@numba.njit(cache=True, nogil=True)
 def adapt_trial(robot, scene, C, key, settings):
     """Run one adaptation trial in place on control points C.
 

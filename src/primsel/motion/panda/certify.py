@@ -132,7 +132,8 @@ def motion_certified_ws(kernel, scene, a, b, cws):
     return False
 
 
-@numba.njit(cache=True)
+# nogil: the other side of a race (primsel.online.race) runs meanwhile
+@numba.njit(cache=True, nogil=True)
 def motion_certified(kernel, scene, a, b):
     """:func:`motion_certified_ws` with its own workspace.
 
@@ -143,7 +144,8 @@ def motion_certified(kernel, scene, a, b):
     return motion_certified_ws(kernel, scene, a, b, certify_workspace(kernel, scene))
 
 
-@numba.njit(cache=True)
+# nogil: the other side of a race (primsel.online.race) runs meanwhile
+@numba.njit(cache=True, nogil=True)
 def path_certified(kernel, scene, C):
     """Whether every straight motion between consecutive waypoints C (N, n) is certified.
 

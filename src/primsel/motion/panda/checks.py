@@ -235,7 +235,8 @@ def configs_collide(kernel, scene, Q, out):
         out[i] = collides_ws(kernel, scene, Q[i], ws)
 
 
-@numba.njit(cache=True)
+# nogil: the other side of a race (primsel.online.race) runs meanwhile
+@numba.njit(cache=True, nogil=True)
 def motion_sampled_collides(kernel, scene, a, b, per_unit):
     """Whether a configuration of a -> b sampled at ``per_unit`` steps per unit collides.
 
