@@ -82,6 +82,8 @@ def test_the_online_comparison_of_every_scenario(study):
         assert (pipelines["test_loss_lo"] <= pipelines["test_loss"] + 1e-12).all()
         timed = rows[rows["mean_s"].notna()]  # a planner run to a length no pipeline reached: none
         assert "rrtconnect" in timed.index and (timed["mean_s_lo"] <= timed["mean_s"] + 1e-12).all()
+        assert (timed["median_s_lo"] <= timed["median_s"] + 1e-12).all()
+        assert (timed["median_s"] <= timed["median_s_hi"] + 1e-12).all()
     speedups = pd.read_csv(work / "results" / "mbm" / "speedups.csv")
     first = speedups[
         (speedups["comparison"] == "first_solution") & (speedups["problems"] == "any_solved")

@@ -278,11 +278,12 @@ def run_level(
     return runs
 
 
-def _mean_interval(t: np.ndarray, level: float, n_resamples: int, seed: int):
+def _interval(t: np.ndarray, stat, level: float, n_resamples: int, seed: int):
+    """``stat(t)`` and its bootstrap interval over problems (NaN for no problem)."""
     lo, hi = paired_bootstrap(
-        [t], lambda a: float(a.mean()), level=level, n_resamples=n_resamples, seed=seed
+        [t], lambda a: float(stat(a)), level=level, n_resamples=n_resamples, seed=seed
     )
-    return float(t.mean()) if t.size else math.nan, lo, hi
+    return float(stat(t)) if t.size else math.nan, lo, hi
 
 
 def method_rows(
@@ -315,7 +316,8 @@ def method_rows(
     list of dict
         ``level``, ``method`` (run name), ``role`` (metric, predictor, fullscan, planner),
         ``selector``, ``fallback``, ``n_problems``, ``success``, ``fallback_rate``,
-        ``mean_s``, ``mean_s_lo``, ``mean_s_hi``, ``median_s``, ``test_loss`` (NaN for
+        ``mean_s``, ``mean_s_lo``, ``mean_s_hi``, ``median_s``, ``median_s_lo``,
+        ``median_s_hi`` (bootstrap over problems), ``test_loss`` (NaN for
         a planner) and ``library_win_share`` (a race: the share of problems its library
         side won; NaN otherwise). A planner run to an equal length counts its time to that
         length (or to its cap) and succeeds where it reached it; a problem without a target
@@ -330,7 +332,8 @@ def method_rows(
         if name.endswith(EQUAL_LENGTH):
             keep = np.asarray(run["ran"], dtype=bool)
             t, ok = t[keep], np.asarray(run["reached"], dtype=bool)[keep]
-        mean, lo, hi = _mean_interval(t, level, n_resamples, seed)
+        mean, lo, hi = _interval(t, np.mean, level, n_resamples, seed)
+        median, med_lo, med_hi = _interval(t, np.median, level, n_resamples, seed)
         rows.append(
             {
                 "level": level_name,
@@ -348,7 +351,9 @@ def method_rows(
                 "mean_s": mean,
                 "mean_s_lo": lo,
                 "mean_s_hi": hi,
-                "median_s": float(np.median(t)) if t.size else math.nan,
+                "median_s": median,
+                "median_s_lo": med_lo,
+                "median_s_hi": med_hi,
                 "test_loss": float(losses.get(selector, math.nan)) if fallback else math.nan,
                 "library_win_share": (
                     float(np.mean(run["library_won"])) if "library_won" in run else math.nan

@@ -120,7 +120,7 @@ def method_table(methods: pd.DataFrame, losses: pd.DataFrame) -> pd.DataFrame:
     ----------
     methods : pandas.DataFrame
         Every scenario's ``online_methods.csv`` (scenario, method, role, selector,
-        fallback, success, mean and median time with the mean's interval, test_loss).
+        fallback, success, mean and median time with their intervals, test_loss).
     losses : pandas.DataFrame
         :func:`loss_table`.
 
