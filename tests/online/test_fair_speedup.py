@@ -229,11 +229,16 @@ def test_race_rows_report_the_library_share_and_the_margin():
     assert some["speedup"] == pytest.approx(2.0) and some["speedup_lo"] == pytest.approx(2.0)
     assert some["library_win_share"] == pytest.approx(0.75)
     assert some["beats_at_margin"] is True
+    # where the library lost (problem 2 of the four both solved): 0.1 s against 0.2 s
+    assert some["n_library_lost"] == 1
+    assert some["overhead"] == pytest.approx(0.5) and some["overhead_median"] == pytest.approx(0.5)
     # 3 % faster on every problem: above 1, but not by the margin
     close = _race([0.194] * 4 + [9.0], [1, 1, 1, 1, 0], [0, 0, 0, 0, 0])
     some, _ = race_rows(close, rrt, solved=solved, n_resamples=300)
     assert some["speedup_lo"] > 1.0 and some["beats_at_margin"] is False
     assert some["library_win_share"] == 0.0
+    assert some["n_library_lost"] == 4 and some["overhead"] == pytest.approx(0.97)
+    assert some["overhead_lo"] == pytest.approx(0.97) and some["overhead_hi"] == pytest.approx(0.97)
 
 
 def test_equal_length_rows_count_unreached_problems_by_the_rule():

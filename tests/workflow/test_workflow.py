@@ -589,6 +589,12 @@ def test_the_races_are_recomputed_from_the_saved_runs(built):
         assert row["median_speedup"] == pytest.approx(np.median(t_r) / np.median(t_m), rel=1e-5)
         assert row["geomean_speedup"] == pytest.approx(np.exp(np.mean(np.log(t_r / t_m))), rel=1e-5)
         assert row["library_win_share"] == pytest.approx(won[solved].mean(), rel=1e-5)
+        lost = solved & run["success"] & rrt["success"] & ~won
+        assert row["n_library_lost"] == lost.sum()
+        if lost.any():
+            assert row["overhead_median"] == pytest.approx(
+                np.median(run["total_s"][lost]) / np.median(rrt["total_s"][lost]), rel=1e-5
+            )
         assert bool(row["beats_at_margin"]) == (
             row["speedup_lo"] > TINY["motion"]["online"]["race"]["margin"]
         )

@@ -539,7 +539,9 @@ def race_verdicts(speedups: pd.DataFrame, group: str = "level") -> pd.DataFrame:
         One row per race over the problems some run solved: ``group``, ``method``,
         ``n_problems``, ``n_left_out``, the ratio of means, the ratio of medians and the
         geometric mean of the per-problem ratios (each with ``_lo`` and ``_hi``),
-        ``beats_at_margin`` and ``library_win_share``.
+        ``beats_at_margin``, ``library_win_share`` and the overhead where the library side
+        lost (``n_library_lost``, ``overhead``, ``overhead_median``, with intervals;
+        :func:`~primsel.online.fair_speedup.race_rows`).
     """
     cols = [
         group,
@@ -557,6 +559,13 @@ def race_verdicts(speedups: pd.DataFrame, group: str = "level") -> pd.DataFrame:
         "geomean_speedup_hi",
         "beats_at_margin",
         "library_win_share",
+        "n_library_lost",
+        "overhead",
+        "overhead_lo",
+        "overhead_hi",
+        "overhead_median",
+        "overhead_median_lo",
+        "overhead_median_hi",
     ]
     r = speedups[(speedups["comparison"] == "race") & (speedups["problems"] == "any_solved")]
     return r[cols].reset_index(drop=True)

@@ -82,6 +82,13 @@ COLUMNS = (
     "geomean_speedup_hi",
     "library_win_share",
     "beats_at_margin",
+    "n_library_lost",
+    "overhead",
+    "overhead_lo",
+    "overhead_hi",
+    "overhead_median",
+    "overhead_median_lo",
+    "overhead_median_hi",
 )
 
 #: The practical margin of a race's first-solution speedup: the whole interval above it.
@@ -370,8 +377,12 @@ def race_rows(
     -------
     list of dict
         :func:`first_solution_rows`' two rows, ``comparison`` = ``"race"``, with
-        ``library_win_share`` (the share of the set's problems the library side won) and
-        ``beats_at_margin``.
+        ``library_win_share`` (the share of the set's problems the library side won),
+        ``beats_at_margin``, and the race's overhead where the library side did not win:
+        on the set's problems both solved and the library lost (``n_library_lost``), the
+        race's time over RRTConnect's alone as a ratio of means (``overhead``) and of
+        medians (``overhead_median``), each with its interval (above 1: the race was
+        slower by that factor).
     """
     n = _check_same({method: race, "rrtconnect": rrtconnect})
     won = np.asarray(race["library_won"], dtype=bool)
@@ -389,11 +400,27 @@ def race_rows(
     some = _solved_mask(solved, n)
     ok_p = np.asarray(race["success"], dtype=bool)
     ok_r = np.asarray(rrtconnect["success"], dtype=bool)
+    t_p = _times(race, "total_s", method)
+    t_r = _times(rrtconnect, "total_s", "rrtconnect")
+    boot = {"level": level, "n_resamples": n_resamples, "seed": seed}
     for row, keep in zip(rows, (some, some & ok_p & ok_r), strict=True):
         row["comparison"] = "race"
         row["fallback_rate"] = math.nan
         row["library_win_share"] = float(won[keep].mean()) if keep.any() else math.nan
         row["beats_at_margin"] = bool(row["speedup_lo"] > margin)
+        lost = keep & ok_p & ok_r & ~won
+        a, b = t_p[lost], t_r[lost]
+        lo, hi = paired_bootstrap([a, b], ratio_of_means, **boot)
+        mlo, mhi = paired_bootstrap([a, b], ratio_of_medians, **boot)
+        row.update(
+            n_library_lost=int(lost.sum()),
+            overhead=ratio_of_means(a, b),
+            overhead_lo=lo,
+            overhead_hi=hi,
+            overhead_median=ratio_of_medians(a, b),
+            overhead_median_lo=mlo,
+            overhead_median_hi=mhi,
+        )
     return rows
 
 

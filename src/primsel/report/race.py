@@ -39,7 +39,9 @@ def race_markdown(verdicts: pd.DataFrame, group: str, level: float, margin: floa
         f"RRTConnect from scratch on a second thread, against RRTConnect alone: wall time to "
         f"the first certified path, every overhead in, over the problems some method solved "
         f"({pct} paired intervals; a race beats RRTConnect at the margin when the whole "
-        f"interval of its ratio of means lies above {margin:.2f}).",
+        f"interval of its ratio of means lies above {margin:.2f}). The overhead is the "
+        f"race's time over RRTConnect's alone (ratio of medians) on the problems both solved "
+        f"and the library side lost: the price of racing where the library never wins.",
         "",
     ]
     rows = []
@@ -54,6 +56,7 @@ def race_markdown(verdicts: pd.DataFrame, group: str, level: float, margin: floa
                 _ratio(r, "geomean_speedup"),
                 f"{r['library_win_share']:.2f}",
                 "yes" if r["beats_at_margin"] in (True, "True") else "no",
+                f"{_ratio(r, 'overhead_median')} ({int(r['n_library_lost'])})",
             ]
         )
     header = [
@@ -65,6 +68,7 @@ def race_markdown(verdicts: pd.DataFrame, group: str, level: float, margin: floa
         "geometric mean",
         "library won",
         f"beats at {margin:.2f}",
+        "overhead where the library lost (problems)",
     ]
     lines += [markdown_table(header, rows), ""]
     for name, g in verdicts.groupby(group, sort=False):
@@ -79,6 +83,12 @@ def race_markdown(verdicts: pd.DataFrame, group: str, level: float, margin: floa
         if best is not None:
             label = method_label(best["method"].removesuffix("+race"))
             said += f"; the best ratio of medians is {label}'s, {_ratio(best, 'median_speedup')}"
+        over = g["overhead_median"].dropna()
+        if len(over):
+            said += (
+                f"; where the library side lost, a race took {over.min():.2f}x to "
+                f"{over.max():.2f}x RRTConnect's time alone (medians)"
+            )
         lines.append(f"- **{name}**: {said}.")
     return "\n".join(lines)
 
