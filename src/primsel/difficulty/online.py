@@ -33,6 +33,8 @@ import pandas as pd
 
 from primsel.online.fair_speedup import (
     DEFAULT_MARGIN,
+    RACE_COLUMNS,
+    RATIO_COLUMNS,
     equal_length_rows,
     first_solution_rows,
     formula_rows,
@@ -551,21 +553,8 @@ def race_verdicts(speedups: pd.DataFrame, group: str = "level") -> pd.DataFrame:
         "speedup",
         "speedup_lo",
         "speedup_hi",
-        "median_speedup",
-        "median_speedup_lo",
-        "median_speedup_hi",
-        "geomean_speedup",
-        "geomean_speedup_lo",
-        "geomean_speedup_hi",
-        "beats_at_margin",
-        "library_win_share",
-        "n_library_lost",
-        "overhead",
-        "overhead_lo",
-        "overhead_hi",
-        "overhead_median",
-        "overhead_median_lo",
-        "overhead_median_hi",
+        *RATIO_COLUMNS,
+        *RACE_COLUMNS,
     ]
     r = speedups[(speedups["comparison"] == "race") & (speedups["problems"] == "any_solved")]
     return r[cols].reset_index(drop=True)

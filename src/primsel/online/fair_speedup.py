@@ -54,6 +54,19 @@ DEFAULT_LEVEL = 0.9
 #: The ways :func:`equal_length_rows` treats a problem whose threshold was not reached.
 UNREACHED_RULES = ("cap", "exclude")
 
+#: The ratio of medians and the geometric mean of the per-problem ratios, with intervals.
+RATIO_COLUMNS = tuple(
+    f"{k}{end}" for k in ("median_speedup", "geomean_speedup") for end in ("", "_lo", "_hi")
+)
+
+#: A race's own columns (:func:`race_rows`).
+RACE_COLUMNS = (
+    "library_win_share",
+    "beats_at_margin",
+    "n_library_lost",
+    *(f"{k}{end}" for k in ("overhead", "overhead_median") for end in ("", "_lo", "_hi")),
+)
+
 #: The columns of every row (missing values are NaN, or "" for text).
 COLUMNS = (
     "comparison",
@@ -74,21 +87,8 @@ COLUMNS = (
     "lower_bound",
     "fallback_rate",
     "n_left_out",
-    "median_speedup",
-    "median_speedup_lo",
-    "median_speedup_hi",
-    "geomean_speedup",
-    "geomean_speedup_lo",
-    "geomean_speedup_hi",
-    "library_win_share",
-    "beats_at_margin",
-    "n_library_lost",
-    "overhead",
-    "overhead_lo",
-    "overhead_hi",
-    "overhead_median",
-    "overhead_median_lo",
-    "overhead_median_hi",
+    *RATIO_COLUMNS,
+    *RACE_COLUMNS,
 )
 
 #: The practical margin of a race's first-solution speedup: the whole interval above it.
@@ -617,6 +617,8 @@ __all__ = [
     "COLUMNS",
     "DEFAULT_LEVEL",
     "DEFAULT_MARGIN",
+    "RACE_COLUMNS",
+    "RATIO_COLUMNS",
     "UNREACHED_RULES",
     "equal_length_rows",
     "first_solution_rows",

@@ -56,6 +56,7 @@ from primsel.online.planners import (
     plan_seed,
     run_planner,
     run_planner_baseline,
+    warm_adaptation,
     warm_planner,
 )
 from primsel.selection.simple import RandomSelector
@@ -271,21 +272,7 @@ def run_online(
 
     if warmup:
         select(0)
-        some = next((p for p in paths if p is not None), None)
-        if some is None:
-            raise ValueError("every library path is None")
-        empty = domain.empty_problem()
-        domain.adapt_once(
-            some,
-            empty,
-            seed=0,
-            stream=stream,
-            problem_id=0,
-            primitive_id=0,
-            trial=0,
-            params=adapt_params,
-        )
-        domain.path_is_valid(some, empty, res)
+        some, empty = warm_adaptation(domain, paths, stream, adapt_params)
         if simplify:
             try:
                 simplify_path(some, empty, domain, resolution=res)

@@ -116,6 +116,42 @@ def warm_planner(name: str, domain: MotionDomain, resolution: float) -> None:
         plan(empty, domain, time_limit_s=0.05, resolution=resolution, planner=name)
 
 
+def warm_adaptation(domain: MotionDomain, paths, stream: str, params) -> tuple:
+    """Run one adaptation and one path check in the domain's empty problem (untimed), so
+    the compiled trial loop and checks are loaded before any problem is timed.
+
+    Parameters
+    ----------
+    domain : MotionDomain
+        The robot.
+    paths : sequence
+        The library's paths (the first that is not None is adapted).
+    stream : str
+        The adaptation's random stream.
+    params : object
+        The adaptation's settings (``domain.adapt_params``).
+
+    Returns
+    -------
+    (path, empty_problem)
+        The path used and the empty problem, for further warm-ups.
+
+    Raises
+    ------
+    ValueError
+        If every library path is None.
+    """
+    some = next((p for p in paths if p is not None), None)
+    if some is None:
+        raise ValueError("every library path is None")
+    empty = domain.empty_problem()
+    domain.adapt_once(
+        some, empty, seed=0, stream=stream, problem_id=0, primitive_id=0, trial=0, params=params
+    )
+    domain.path_is_valid(some, empty, params.resolution)
+    return some, empty
+
+
 def check_problems(problems, problem_ids) -> tuple[list, np.ndarray]:
     """The problems as a list (opaque: only the domain reads them) and their ids.
 
@@ -365,5 +401,6 @@ __all__ = [
     "run_cost_threshold",
     "run_planner",
     "run_planner_baseline",
+    "warm_adaptation",
     "warm_planner",
 ]

@@ -42,7 +42,7 @@ from typing import Any
 import numpy as np
 
 from primsel.motion.planning import path_length, plan
-from primsel.online.planners import check_problems, plan_seed
+from primsel.online.planners import check_problems, plan_seed, warm_adaptation
 from primsel.online.repair import REPAIR_MODES, repair_path
 
 #: The sides of :func:`run_race`, in the order of their codes in ``winner`` (0: neither).
@@ -348,19 +348,8 @@ def run_race(
         return race(sides), note
 
     if warmup:
-        empty = domain.empty_problem()
-        some = next(p for p in paths if p is not None)
+        some, empty = warm_adaptation(domain, paths, stream, adapt_params)
         repair_path(some, empty, domain, seed=0, problem_id=0, resolution=res)
-        domain.adapt_once(
-            some,
-            empty,
-            seed=0,
-            stream=stream,
-            problem_id=0,
-            primitive_id=0,
-            trial=0,
-            params=adapt_params,
-        )
         race({"scratch": scratch_side(empty, 0)})
         rank(0, k)
 
