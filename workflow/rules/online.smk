@@ -96,7 +96,12 @@ rule motion_online_race:
         models=[setting_file(FIRST, "data", f"{m}/model.npz") for m in FITTED],
         code=learner_code(
             *FITTED,
-            extra=("difficulty.online", "online.study", "selection.registry", *MOTION_CODE),
+            extra=(
+                "difficulty.online",
+                "online.study",
+                "selection.registry",
+                *MOTION_CODE,
+            ),
         ),
     output:
         run=ONLINE_RACE,
