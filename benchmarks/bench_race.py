@@ -1,4 +1,4 @@
-"""The race's overhead where the library can never win, and what two threads buy.
+"""The race's overhead where the library can never win: two threads against two processes.
 
 Not from the paper (docs/online.md, "The race"). On ``--problems`` problems of the study's
 sampler (the 4-link arm), three things are timed in one run, so machine speed cancels:
@@ -9,20 +9,23 @@ sampler (the 4-link arm), three things are timed in one run, so machine speed ca
    the interpreter lock), near 1 that the lock serialises them.
 2. **Scratch alone**: RRTConnect from scratch per problem (``plan`` with a stop that never
    fires, as the race's scratch side runs it), time to its first certified path.
-3. **The race where the library never wins**, against that: ``race`` with the same scratch
-   side and a library side that never answers, either at once (``idle``: the race's own
-   cost, threads started and joined) or by checking configurations with the domain's
-   compiled check until it is stopped or reaches the cap (``busy``: a library side that
-   competes for the interpreter lock and a core all the time, the worst case for the
-   scratch side), or by adapting the straight start-goal path trial after trial
-   (``adapting``: a library whose primitives all fail, its time in the compiled trial loop,
-   which releases the interpreter lock, as the race's library side spends it).
+3. **The race where the library never wins**, against that, with the scratch side on a
+   second thread (``race``) and in the race's child process (``race_worker`` with a
+   ``ScratchWorker``, the library side on the calling thread). The library side never
+   answers: it returns at once (``idle``: the race's own cost, threads started and joined
+   or the request sent and answered), checks configurations with the domain's compiled
+   check until it is stopped or reaches the cap (``busy``: a library side that competes
+   for the interpreter lock and a core all the time, the worst case for a scratch side on
+   a thread), or adapts the straight start-goal path trial after trial (``adapting``: a
+   library whose primitives all fail, its time in the compiled trial loop, as the race's
+   library side spends it).
 
 The bound (stated, and checked here only; the suite never asserts a time): with an idle
-library side the race's median time is at most ``--bound`` times scratch alone's median
+library side either race's median time is at most ``--bound`` times scratch alone's median
 plus 1 ms. The adapting and busy sides' ratios are printed as the worst cases, a library
-side that never stops working before the cap: the two sides share one interpreter for the
-Python between their compiled calls.
+side that never stops working before the cap: on threads the two sides share one
+interpreter for the Python between their compiled calls; in two processes they share
+nothing but the two cores.
 
 Usage::
 
@@ -46,7 +49,8 @@ from primsel.motion.planar_arm import PlanarArmDomain, ProblemSampler
 from primsel.motion.planning import plan
 from primsel.online import race as race_module
 from primsel.online.planners import plan_seed
-from primsel.online.race import race
+from primsel.online.race import race, race_worker
+from primsel.online.scratch import ScratchWorker
 
 
 def scratch_side(problem, domain, seed: int, cap_s: float):
@@ -166,30 +170,32 @@ def main() -> int:
         f"{sequential:.3f} s, two threads {threaded:.3f} s, ratio {sequential / threaded:.2f}"
     )
 
-    modes = {
-        "scratch alone": lambda p, s: {"scratch": scratch_side(p, domain, s, args.cap)},
-        "race, idle library": lambda p, s: {
-            "library": lambda stop: None,
-            "scratch": scratch_side(p, domain, s, args.cap),
-        },
-        "race, adapting library": lambda p, s: {
-            "library": adapting_side(p, domain, args.cap),
-            "scratch": scratch_side(p, domain, s, args.cap),
-        },
-        "race, busy library": lambda p, s: {
-            "library": busy_side(p, domain, args.cap),
-            "scratch": scratch_side(p, domain, s, args.cap),
-        },
+    worker = ScratchWorker(domain, problems, 0.05, args.cap)
+    library_sides = {
+        "idle": lambda p: lambda stop: None,
+        "adapting": lambda p: adapting_side(p, domain, args.cap),
+        "busy": lambda p: busy_side(p, domain, args.cap),
     }
-    bounded = ("race, idle library",)
+    modes = {
+        "scratch alone": lambda i, p, s: race({"scratch": scratch_side(p, domain, s, args.cap)})
+    }
+    for name, library in library_sides.items():
+        modes[f"thread race, {name} library"] = lambda i, p, s, library=library: race(
+            {"library": library(p), "scratch": scratch_side(p, domain, s, args.cap)}
+        )
+        modes[f"process race, {name} library"] = lambda i, p, s, library=library: race_worker(
+            library(p), worker, i, s
+        )
+    bounded = ("thread race, idle library", "process race, idle library")
     times = {m: np.zeros((args.repeats, args.problems)) for m in modes}
     for rep in range(args.repeats):
         for i, (p, s) in enumerate(zip(problems, seeds, strict=True)):
-            for m, sides in modes.items():  # interleaved: a load change hits every mode
-                out = race(sides(p, s))
+            for m, run in modes.items():  # interleaved: a load change hits every mode
+                out = run(i, p, s)
                 if out.winner not in (None, "scratch"):
                     raise RuntimeError(f"{m}: the library side answered")
                 times[m][rep, i] = out.total_s
+    worker.close()
     base = np.median(times["scratch alone"], axis=0)
     ok = True
     for m, t in times.items():
@@ -197,7 +203,7 @@ def main() -> int:
         med, mean = float(np.median(per_problem)), float(per_problem.mean())
         ratio = med / float(np.median(base))
         print(
-            f"{m:20s} median {med * 1e3:8.3f} ms  mean {mean * 1e3:8.3f} ms  "
+            f"{m:32s} median {med * 1e3:8.3f} ms  mean {mean * 1e3:8.3f} ms  "
             f"median ratio to scratch alone {ratio:.3f}"
         )
         if m in bounded and med > args.bound * float(np.median(base)) + 1e-3:

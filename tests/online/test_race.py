@@ -11,7 +11,9 @@ import pytest
 from primsel.motion.certify import path_is_certified
 from primsel.motion.features import features
 from primsel.motion.planning import plan
+from primsel.online.planners import plan_seed
 from primsel.online.race import make_rank_fn, race, run_race
+from primsel.online.scratch import LIBRARY, NOBODY, SCRATCH, ScratchWorker
 from primsel.selection import EuclideanSelector
 from primsel.selection.collision_count import FullScanSelector
 
@@ -108,8 +110,61 @@ def test_the_feature_ranking_is_the_selectors_top_k(tiny_library):
         assert np.array_equal(rank(i, 3), sel.select_topk(X[i : i + 1], 3)[0])
 
 
-@pytest.mark.parametrize("mode", ["adapt", "repair", "adapt_then_repair"])
-def test_every_answer_of_a_race_is_certified(arm, arm_domain, tiny_library, mode):
+def test_the_worker_plans_what_the_baseline_plans(arm_domain, tiny_library):
+    # its own process, its own OMPL generator: the same seed gives the same search
+    _, problems = tiny_library
+    with ScratchWorker(arm_domain, problems, 0.05, cap_s=5.0) as worker:
+        for i in range(4):
+            worker.start(i, plan_seed(3, i))
+            reply = worker.result()
+            alone = plan(
+                problems[i],
+                arm_domain,
+                seed=plan_seed(3, i),
+                time_limit_s=5.0,
+                planner="rrtconnect",
+            )
+            assert reply.solved == alone.solved
+            if alone.solved:
+                assert np.array_equal(reply.path, alone.path)
+                assert worker.winner() == SCRATCH
+                assert not worker.claim()  # the scratch side had already won
+
+
+def test_a_library_claim_stops_the_worker(arm_domain, base_blocker):
+    with ScratchWorker(arm_domain, [base_blocker], 0.05, cap_s=60.0) as worker:
+        t0 = time.monotonic()
+        worker.start(0, 1)
+        assert worker.winner() == NOBODY
+        time.sleep(0.05)
+        assert worker.claim()
+        assert worker.winner() == LIBRARY and worker.first_time() >= t0
+        reply = worker.result()
+        assert not reply.solved and reply.status == "stopped"
+        assert time.monotonic() - t0 < 30.0  # far inside the cap: it was stopped
+        with pytest.raises(RuntimeError, match="no problem"):
+            worker.result()
+
+
+def test_an_error_in_the_worker_is_raised_in_the_caller(arm_domain, base_blocker):
+    with ScratchWorker(arm_domain, [base_blocker], 0.05, cap_s=1.0) as worker:
+        worker.start(5, 1)  # no such problem
+        with pytest.raises(IndexError):
+            worker.result()
+        worker.start(0, 1)  # the worker still serves
+        assert worker.result().status == "unsolved"
+
+
+@pytest.mark.parametrize(
+    ("mode", "scratch_in"),
+    [
+        ("adapt", "process"),
+        ("repair", "process"),
+        ("adapt_then_repair", "process"),
+        ("adapt_then_repair", "thread"),
+    ],
+)
+def test_every_answer_of_a_race_is_certified(arm, arm_domain, tiny_library, mode, scratch_in):
     paths, problems = tiny_library
     out = run_race(
         FullScanSelector(),
@@ -121,6 +176,7 @@ def test_every_answer_of_a_race_is_certified(arm, arm_domain, tiny_library, mode
         mode=mode,
         top_k=2,
         rrtconnect_cap_s=1.0,
+        scratch_in=scratch_in,
         return_paths=True,
     )
     assert out["success"].any()
@@ -169,3 +225,5 @@ def test_bad_race_settings_name_the_setting(arm_domain, tiny_library):
         run_race(FullScanSelector(), problems, None, None, paths, arm_domain, mode="fix")
     with pytest.raises(ValueError, match="top_k"):
         run_race(FullScanSelector(), problems, None, None, paths, arm_domain, top_k=0)
+    with pytest.raises(ValueError, match="scratch_in"):
+        run_race(FullScanSelector(), problems, None, None, paths, arm_domain, scratch_in="gpu")

@@ -103,7 +103,7 @@ rule mbm_online:
     priority: 10
     conda:
         ENV_FILE
-    # the races run the library and planning from scratch on two threads
+    # the races run the library and planning from scratch on two cores (a child process plans from scratch)
     threads: 2
     params:
         name=lambda wc: wc.scenario,

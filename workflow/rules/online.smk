@@ -113,7 +113,7 @@ rule motion_online_race:
     priority: 10
     conda:
         ENV_FILE
-    # the library side and planning from scratch race on two threads
+    # the library side and planning from scratch race on two cores (a child process plans from scratch)
     threads: 2
     params:
         seed=ONLINE_SEED,

@@ -27,7 +27,8 @@ fair_speedup  speedups that do not hold by construction: first solution against 
 repair    Lightning's repair: the blocked stretches of a stored path replanned with
           RRTConnect, every other waypoint kept, then shortcut and certified
 race      the library side (top k, adapted and/or repaired) against RRTConnect from
-          scratch on two threads; the first certified path wins
+          scratch on two cores; the first certified path wins
+scratch   planning from scratch in a child process, the race's second side
 
 The Markdown and the figure of the results are in :mod:`primsel.report.online`.
 """

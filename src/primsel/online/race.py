@@ -20,13 +20,17 @@ planner iteration.
 * **the scratch side**: RRTConnect from the problem's start to its goal, seeded as the
   from-scratch baseline (:func:`primsel.online.planners.plan_seed`), capped in time.
 
-Times are wall clock from before the threads start until both have joined: selection,
-checks, thread start and stop are all inside. Which side wins depends on the machine's
-timing, so the winner and the path are measurements, not reproducible numbers. On two
-cores each side has a core for its longer compiled calls (the adaptation trial and the
-motion certificates release the interpreter lock), and the two share the lock for the
-Python between them, with a short switch interval while they race
-(:data:`SWITCH_INTERVAL_S`; ``docs/online.md``).
+By default the scratch side runs in a :class:`~primsel.online.scratch.ScratchWorker`, a
+child process started once per call, and the library side in the calling thread: two
+threads of one interpreter share its lock for the planners' Python callbacks and do not
+run in parallel (``benchmarks/bench_race.py``; ``docs/online.md``, "The race").
+``scratch_in="thread"`` runs the scratch side on a second thread through :func:`race`
+instead, with a short switch interval (:data:`SWITCH_INTERVAL_S`), to measure that.
+
+Times are wall clock from before the scratch side is asked (the thread started, or the
+request sent to the worker) until both sides have returned: selection, checks, the
+request and reply, thread start and stop are all inside. Which side wins depends on the
+machine's timing, so the winner and the path are measurements, not reproducible numbers.
 """
 
 from __future__ import annotations
@@ -44,9 +48,15 @@ import numpy as np
 from primsel.motion.planning import path_length, plan
 from primsel.online.planners import check_problems, plan_seed, warm_adaptation
 from primsel.online.repair import REPAIR_MODES, repair_path
+from primsel.online.scratch import NOBODY, SCRATCH, ScratchWorker
 
 #: The sides of :func:`run_race`, in the order of their codes in ``winner`` (0: neither).
 SIDES = ("library", "scratch")
+
+#: Where :func:`run_race` runs the scratch side: a child process (the default; its own
+#: interpreter and core) or a second thread of this one (the issue's literal reading,
+#: kept to measure what the shared interpreter lock costs).
+SCRATCH_IN = ("process", "thread")
 
 #: The interpreter's thread switch interval during a race (s; Python's default is 5 ms).
 #: Both sides run Python between their compiled calls, so a side waiting for the
@@ -137,6 +147,43 @@ def race(sides: Mapping[str, Callable[[Callable[[], bool]], Any]]) -> RaceOutcom
     return RaceOutcome(first["name"], first["answer"], first["t"] - t0, t_end - t0, side_s)
 
 
+def race_worker(library: Callable[[Callable[[], bool]], Any], worker, i: int, seed: int):
+    """Race ``library(stop)`` on this thread against ``worker`` planning problem ``i``.
+
+    Parameters
+    ----------
+    library : callable
+        ``library(stop) -> answer or None``, as a side of :func:`race`.
+    worker : ScratchWorker
+        Holds the problem as its ``i``-th.
+    i : int
+        The problem's index in the worker.
+    seed : int
+        RRTConnect's seed (:func:`~primsel.online.planners.plan_seed`).
+
+    Returns
+    -------
+    RaceOutcome
+        Sides ``"library"`` and ``"scratch"``; the scratch side's answer is
+        ``(-1, path, False)``, as :func:`run_race`'s scratch side returns it. ``side_s``
+        holds the library side's time and the worker's own time for the problem.
+    """
+    t0 = time.monotonic()
+    worker.start(i, seed)
+    answer = library(lambda: worker.winner() != NOBODY)
+    library_s = time.monotonic() - t0
+    library_won = answer is not None and worker.claim()
+    reply = worker.result()
+    total_s = time.monotonic() - t0
+    side_s = {"library": library_s, "scratch": reply.own_s}
+    if library_won:
+        return RaceOutcome("library", answer, worker.first_time() - t0, total_s, side_s)
+    if worker.winner() == SCRATCH:
+        won = (-1, reply.path, False)
+        return RaceOutcome("scratch", won, worker.first_time() - t0, total_s, side_s)
+    return RaceOutcome(None, None, total_s, total_s, side_s)
+
+
 def make_rank_fn(
     selector,
     *,
@@ -185,7 +232,9 @@ def make_rank_fn(
     raise TypeError(f"{type(selector).__name__} cannot rank the library")
 
 
-def _check_race_args(mode: str, top_k: int, cap_s: float) -> None:
+def _check_race_args(mode: str, top_k: int, cap_s: float, scratch_in: str) -> None:
+    if scratch_in not in SCRATCH_IN:
+        raise ValueError(f"scratch_in must be one of {SCRATCH_IN}, got {scratch_in!r}")
     if mode not in REPAIR_MODES:
         raise ValueError(f"mode must be one of {REPAIR_MODES}, got {mode!r}")
     if isinstance(top_k, bool) or not isinstance(top_k, (int, np.integer)) or top_k < 1:
@@ -211,6 +260,7 @@ def run_race(
     trial: int = 0,
     warmup: bool = True,
     scratch: bool = True,
+    scratch_in: str = "process",
     return_paths: bool = False,
     progress: Callable[[int, dict], None] | None = None,
 ) -> dict[str, np.ndarray]:
@@ -263,7 +313,7 @@ def run_race(
         ``repaired`` (that answer came from a repair), ``fallback_ran`` (True: the scratch
         side ran, as the pipeline's fallback column).
     """
-    _check_race_args(mode, top_k, rrtconnect_cap_s)
+    _check_race_args(mode, top_k, rrtconnect_cap_s, scratch_in)
     if domain is None:
         raise TypeError("run_race needs the motion domain")
     if paths is None or isinstance(paths, np.ndarray) or len(paths) == 0:
@@ -340,17 +390,20 @@ def run_race(
 
         return side
 
-    def one(i: int, problem, problem_id: int) -> tuple[RaceOutcome, dict]:
+    def one(i: int, problem, problem_id: int, worker) -> tuple[RaceOutcome, dict]:
         note = {"attempts": 0}
         sides = {"library": library_side(i, problem, problem_id, note)}
-        if scratch:
+        if scratch and worker is None:
             sides["scratch"] = scratch_side(problem, problem_id)
-        return race(sides), note
+        if worker is None:
+            return race(sides), note
+        return race_worker(sides["library"], worker, i, plan_seed(seed, problem_id)), note
 
     if warmup:
         some, empty = warm_adaptation(domain, paths, stream, adapt_params)
         repair_path(some, empty, domain, seed=0, problem_id=0, resolution=res)
-        race({"scratch": scratch_side(empty, 0)})
+        if scratch_in == "thread":
+            race({"scratch": scratch_side(empty, 0)})
         rank(0, k)
 
     n = len(problems)
@@ -370,8 +423,8 @@ def run_race(
         "fallback_ran": np.full(n, bool(scratch)),
     }
     final: list[np.ndarray | None] = [None] * n
-    for i, problem in enumerate(problems):
-        outcome, note = one(i, problem, int(ids[i]))
+
+    def record(i: int, outcome: RaceOutcome, note: dict) -> None:
         out["total_s"][i] = outcome.total_s
         out["first_s"][i] = outcome.first_s
         out["library_s"][i] = outcome.side_s.get("library", math.nan)
@@ -389,9 +442,30 @@ def run_race(
                 out["repaired"][i] = repaired
         if progress is not None:
             progress(i + 1, out)
+
+    # the worker warms its own planner before it answers that it is ready
+    worker = (
+        ScratchWorker(domain, problems, res, rrtconnect_cap_s)
+        if scratch and scratch_in == "process"
+        else None
+    )
+    try:
+        for i, problem in enumerate(problems):
+            record(i, *one(i, problem, int(ids[i]), worker))
+    finally:
+        if worker is not None:
+            worker.close()
     if return_paths:
         out["paths"] = final
     return out
 
 
-__all__ = ["SIDES", "RaceOutcome", "make_rank_fn", "race", "run_race"]
+__all__ = [
+    "SCRATCH_IN",
+    "SIDES",
+    "RaceOutcome",
+    "make_rank_fn",
+    "race",
+    "race_worker",
+    "run_race",
+]
