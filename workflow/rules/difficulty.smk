@@ -32,7 +32,7 @@ rule difficulty_table:
         roles=expand(f"{DIFF_DIR}/online_roles.json", level=DIFF_LEVELS, seed=DIFF_SEED),
         code=pkg(
             "difficulty.levels",
-            "difficulty.online",
+            "online.comparison",
             "report.difficulty",
             "report.plots",
         ),
@@ -85,7 +85,7 @@ rule difficulty_online:
             *FITTED,
             extra=(
                 "difficulty.levels",
-                "difficulty.online",
+                "online.comparison",
                 "online.study",
                 "selection.collision_count",
                 *MOTION_CODE,

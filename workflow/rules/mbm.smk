@@ -83,7 +83,7 @@ rule mbm_online:
             *FITTED,
             extra=(
                 "difficulty.levels",
-                "difficulty.online",
+                "online.comparison",
                 "online.study",
                 "motion.panda.domain",
                 "selection.collision_count",

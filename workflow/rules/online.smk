@@ -97,7 +97,7 @@ rule motion_online_race:
         code=learner_code(
             *FITTED,
             extra=(
-                "difficulty.online",
+                "online.comparison",
                 "online.study",
                 "selection.registry",
                 *MOTION_CODE,

@@ -3,8 +3,8 @@
 import pandas as pd
 
 from primsel.difficulty.levels import level_rows, planner_level_row
-from primsel.difficulty.online import crossovers, race_verdicts
 from primsel.io import read_json, write_csv, write_text
+from primsel.online.comparison import crossovers, race_verdicts
 from primsel.report.difficulty import difficulty_markdown
 from primsel.report.plots import plot_difficulty
 from primsel.report.race import race_markdown

@@ -3,7 +3,6 @@ library, online comparison and planners."""
 
 import pandas as pd
 
-from primsel.difficulty.online import race_verdicts
 from primsel.io import load_npz, read_json, write_csv, write_text
 from primsel.mbm.tables import (
     VAMP_PUBLISHED,
@@ -13,6 +12,7 @@ from primsel.mbm.tables import (
     pooled_table,
     scenario_row,
 )
+from primsel.online.comparison import race_verdicts
 from primsel.report.mbm import mbm_markdown
 from primsel.report.plots import plot_difficulty
 from primsel.report.race import race_markdown

@@ -7,9 +7,9 @@ byte-reproducible.
 
 import pandas as pd
 
-from primsel.difficulty.online import RACE, best_selectors, setting_selectors
 from primsel.io import load_npz, save_npz, write_json
 from primsel.motion.domain import make_domain
+from primsel.online.comparison import RACE, best_selectors, setting_selectors
 from primsel.online.race import run_race
 from primsel.online.study import study_inputs
 from primsel.runtime import limit_threads, setup_logging

@@ -5,15 +5,15 @@ problems."""
 import pandas as pd
 
 from primsel.difficulty.levels import planner_rows, planner_summary
-from primsel.difficulty.online import (
+from primsel.io import load_npz, save_npz, write_csv, write_json
+from primsel.motion.domain import make_domain
+from primsel.online.comparison import (
     best_selectors,
     method_rows,
-    run_level,
+    run_setting,
     setting_selectors,
     speedup_rows,
 )
-from primsel.io import load_npz, save_npz, write_csv, write_json
-from primsel.motion.domain import make_domain
 from primsel.online.study import study_inputs
 from primsel.runtime import limit_threads, setup_logging
 
@@ -32,7 +32,7 @@ models = dict(zip(p.fitted, snakemake.input.models, strict=True))
 selectors, racers = setting_selectors(roles, models, p.fullscan)
 n = p.online["n_problems"]
 inputs = study_inputs(data, n, domain)
-runs = run_level(
+runs = run_setting(
     selectors,
     inputs["problems"],
     inputs["X"],

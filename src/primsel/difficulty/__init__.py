@@ -8,9 +8,9 @@ Modules
 -------
 levels  a level's ``motion`` section, the planners from scratch per level, the rows of the
         combined tables
-online  the online comparison per level: the pipelines of the best selectors and the
-        planners on the same problems, fair speedups, crossovers (built on
-        :mod:`primsel.online`)
+
+A level's online comparison is the one every motion setting runs
+(:mod:`primsel.online.comparison`).
 
 The Markdown is in :mod:`primsel.report.difficulty`.
 """

@@ -6,7 +6,7 @@ library, costs, learners, the Table III baselines). This module adds what a leve
 beyond that and combines the levels:
 
 * :func:`planner_rows`: the from-scratch planners of the level's online stage
-  (:mod:`primsel.difficulty.online`), RRTConnect to its first solution (capped)
+  (:mod:`primsel.online.comparison`), RRTConnect to its first solution (capped)
   and PRM* for the paper's 1 s, per problem;
 * :func:`planner_summary`: RRTConnect's time-to-first-solution distribution (mean,
   median, 90th percentile, solved), PRM*'s solve rate;

@@ -29,6 +29,9 @@ repair    Lightning's repair: the blocked stretches of a stored path replanned w
 race      the library side (top k, adapted and/or repaired) against RRTConnect from
           scratch on two cores; the first certified path wins
 scratch   planning from scratch in a child process, the race's second side
+comparison  one motion setting's comparison (a difficulty level, a MotionBenchMaker
+          scenario, the main study's races): the best selectors' pipelines and races, the
+          planners on the same problems, fair speedups, crossovers, race verdicts
 
 The Markdown and the figure of the results are in :mod:`primsel.report.online`.
 """

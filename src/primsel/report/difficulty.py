@@ -22,7 +22,7 @@ def crossover_statement(crossovers: pd.DataFrame) -> str:
     Parameters
     ----------
     crossovers : pandas.DataFrame
-        :func:`primsel.difficulty.online.crossovers`' rows.
+        :func:`primsel.online.comparison.crossovers`' rows.
 
     Returns
     -------

@@ -19,7 +19,7 @@ def race_markdown(verdicts: pd.DataFrame, group: str, level: float, margin: floa
     Parameters
     ----------
     verdicts : pandas.DataFrame
-        :func:`primsel.difficulty.online.race_verdicts`' rows.
+        :func:`primsel.online.comparison.race_verdicts`' rows.
     group : str
         The setting's column (``level``, ``scenario``).
     level : float

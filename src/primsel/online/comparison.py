@@ -1,26 +1,29 @@
-"""The difficulty study's online comparison per level (not from the paper).
+"""The online comparison of one motion setting (not from the paper).
 
-On a level's first test problems, three selectors run the pipeline select -> adapt once ->
-plan on failure, each with both fallbacks (PRM* for the paper's 1 s, RRTConnect to its first
-solution): the best learned metric of the level (the paper's learners less random and
-Euclidean, by test loss), the best cost predictor, and the full scan. The same selectors
-and the constant choice also run the race of :mod:`primsel.online.race` (their k best
-primitives, adapted and/or repaired, against RRTConnect from scratch on a second thread).
-Beside them the planners from scratch on the same problems: RRTConnect, PRM* for 1 s, and
-PRM* run until it has a path as short as the best learned metric's pipeline (PRM* fallback)
-delivered (:func:`primsel.online.planners.run_cost_threshold`).
+A setting is a difficulty level, a MotionBenchMaker scenario or the main study
+(``results/motion/{setting}``). On its first test problems, three selectors run the
+pipeline select -> adapt once -> plan on failure, each with both fallbacks (PRM* for the
+paper's 1 s, RRTConnect to its first solution): the best learned metric of the setting
+(the paper's learners less random and Euclidean, by test loss), the best cost predictor,
+and the full scan. The same selectors and the constant choice also run the race of
+:mod:`primsel.online.race` (their k best primitives, adapted and/or repaired, against
+RRTConnect from scratch in a child process). Beside them the planners from scratch on the
+same problems: RRTConnect, PRM* for 1 s, and PRM* run until it has a path as short as the
+best learned metric's pipeline (PRM* fallback) delivered
+(:func:`primsel.online.planners.run_cost_threshold`).
 
-Every speedup is taken over the problems at least one run of the level solved (a problem
+Every speedup is taken over the problems at least one run of the setting solved (a problem
 none solves within its cap says nothing about speed; :func:`solved_by_any`).
 
-The selectors are chosen by the level's test loss and measured on its first test problems,
+The selectors are chosen by the setting's test loss and measured on its first test problems,
 a subset of the problems they were chosen on: the choice favours them slightly, which
 works against the question the study asks (whether a learned choice beats planning).
 
 :func:`method_rows` gives each method's success rate and time per problem with a paired
 bootstrap interval of the mean; :func:`speedup_rows` the fair speedups of
 :mod:`primsel.online.fair_speedup` and each pipeline against the full scan's;
-:func:`crossovers` per level whether learned selection beats RRTConnect and the full scan.
+:func:`crossovers` per setting whether learned selection beats RRTConnect and the full
+scan; :func:`race_verdicts` whether each race beats RRTConnect alone at the margin.
 """
 
 from __future__ import annotations
@@ -156,7 +159,7 @@ def setting_selectors(
     return pipelines, races
 
 
-def run_level(
+def run_setting(
     selectors: Mapping[str, object],
     problems: Sequence,
     X: np.ndarray,
@@ -175,7 +178,7 @@ def run_level(
     race_top_k: int = 3,
     progress=None,
 ) -> dict[str, dict]:
-    """Every pipeline and planner of a level on the same problems.
+    """Every pipeline, race and planner of a setting on the same problems.
 
     Parameters
     ----------
@@ -187,9 +190,9 @@ def run_level(
     X : (n, d) array
         Their features.
     paths : sequence of arrays
-        The level's library paths.
+        The setting's library paths.
     domain : MotionDomain
-        The level's robot.
+        The setting's robot.
     seed : int
         The study's seed.
     adapt_params : object
@@ -298,14 +301,15 @@ def method_rows(
     n_resamples: int = 2000,
     seed: int = 0,
 ) -> list[dict]:
-    """One row per method of a level: success, time per problem and its interval, loss.
+    """One row per method of a setting: success, time per problem and its interval, loss.
 
     Parameters
     ----------
     level_name : str
-        The level.
+        The setting's name, in the ``level`` column (a difficulty level or a
+        MotionBenchMaker scenario).
     runs : mapping
-        :func:`run_level`'s runs.
+        :func:`run_setting`'s runs.
     roles : mapping
         :func:`best_selectors`' roles.
     losses : mapping
@@ -371,7 +375,7 @@ def solved_by_any(runs: Mapping[str, dict]) -> np.ndarray:
     Parameters
     ----------
     runs : mapping
-        :func:`run_level`'s runs.
+        :func:`run_setting`'s runs.
 
     Returns
     -------
@@ -390,14 +394,15 @@ def speedup_rows(
     seed: int = 0,
     margin: float = DEFAULT_MARGIN,
 ) -> list[dict]:
-    """A level's fair speedups, and each pipeline against the full scan's.
+    """A setting's fair speedups, and each pipeline against the full scan's.
 
     Parameters
     ----------
     level_name : str
-        The level.
+        The setting's name, in the ``level`` column (a difficulty level or a
+        MotionBenchMaker scenario).
     runs : mapping
-        :func:`run_level`'s runs.
+        :func:`run_setting`'s runs.
     roles : mapping
         :func:`best_selectors`' roles.
     level, n_resamples, seed
@@ -570,7 +575,7 @@ __all__ = [
     "crossovers",
     "method_rows",
     "race_verdicts",
-    "run_level",
+    "run_setting",
     "setting_selectors",
     "solved_by_any",
     "speedup_rows",
