@@ -36,8 +36,9 @@ def race_markdown(verdicts: pd.DataFrame, group: str, level: float, margin: floa
     pct = f"{round(100 * level)} %"
     lines = [
         f"Races of the library (its k best primitives, adapted and/or repaired) against "
-        f"RRTConnect from scratch on a second thread, against RRTConnect alone: wall time to "
-        f"the first certified path, every overhead in, over the problems some method solved "
+        f"RRTConnect from scratch in a second process, against RRTConnect alone: wall time "
+        f"from the request until both sides have returned with the first certified path, "
+        f"every overhead in, over the problems some method solved "
         f"({pct} paired intervals; a race beats RRTConnect at the margin when the whole "
         f"interval of its ratio of means lies above {margin:.2f}). The overhead is the "
         f"race's time over RRTConnect's alone (ratio of medians) on the problems both solved "
