@@ -71,6 +71,8 @@ rule difficulty_table:
         "../scripts/difficulty_table.py"
 
 
+# A target, as rule all: `snakemake --cores 2 difficulty` builds these files and the rule
+# itself runs nothing, so it has no log or benchmark.
 rule difficulty:
     input:
         difficulty_targets(),

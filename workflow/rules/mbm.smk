@@ -69,6 +69,8 @@ rule mbm_table:
         "../scripts/mbm_table.py"
 
 
+# A target, as rule all: `snakemake --cores 2 mbm` builds these files and the rule
+# itself runs nothing, so it has no log or benchmark.
 rule mbm:
     input:
         mbm_targets(),
