@@ -228,6 +228,8 @@ def run_setting(
         each equal-length planner (:func:`run_cost_threshold`).
     """
     ids = np.arange(len(problems))
+    # what every selector's pipeline and race reads, in their shared argument order
+    library = (problems, ids, X, paths, domain)
     runs = {}
     for name, selector in selectors.items():
         for fallback in FALLBACKS:
@@ -235,11 +237,7 @@ def run_setting(
                 progress(f"{name}+{fallback}")
             runs[f"{name}+{fallback}"] = run_online(
                 selector,
-                problems,
-                ids,
-                X,
-                paths,
-                domain,
+                *library,
                 adapt_params=adapt_params,
                 plan_time_s=plan_time_s if fallback == "prmstar" else rrtconnect_cap_s,
                 seed=seed,
@@ -251,11 +249,7 @@ def run_setting(
             progress(f"{name}{RACE}")
         runs[f"{name}{RACE}"] = run_race(
             selector,
-            problems,
-            ids,
-            X,
-            paths,
-            domain,
+            *library,
             adapt_params=adapt_params,
             mode=race_mode,
             top_k=race_top_k,
@@ -398,13 +392,8 @@ def speedup_rows(
 
     Parameters
     ----------
-    level_name : str
-        The setting's name, in the ``level`` column (a difficulty level or a
-        MotionBenchMaker scenario).
-    runs : mapping
-        :func:`run_setting`'s runs.
-    roles : mapping
-        :func:`best_selectors`' roles.
+    level_name, runs, roles
+        As :func:`method_rows`.
     level, n_resamples, seed
         The paired bootstrap over problems.
     margin : float
