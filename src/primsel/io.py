@@ -5,6 +5,7 @@ A job killed mid-write never leaves a half-written file under its final name.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import tempfile
@@ -136,6 +137,26 @@ def write_csv(path, df, float_format: str = "%.6g") -> None:
     """
     with atomic_path(path) as tmp:
         df.to_csv(tmp, index=False, float_format=float_format)
+
+
+def write_manifest(path, files) -> None:
+    """Write a tab-separated manifest of ``files``: path, size in bytes, SHA-256.
+
+    The record of what a study target built, so a reader can check that the files they
+    recompute from are the ones the run wrote.
+
+    Parameters
+    ----------
+    path : str or path-like
+        Target file.
+    files : iterable of str or path-like
+        The files, listed in this order with the paths as given.
+    """
+    lines = ["path\tbytes\tsha256"]
+    for f in files:
+        data = Path(f).read_bytes()
+        lines.append(f"{f}\t{len(data)}\t{hashlib.sha256(data).hexdigest()}")
+    write_text(path, "\n".join(lines) + "\n")
 
 
 def json_default(o):

@@ -5,6 +5,7 @@ at the difficulty study's own pools, and a 5-link arm among cluttered discs.
 """
 
 import copy
+import hashlib
 import json
 import shutil
 
@@ -250,3 +251,15 @@ def test_both_optimal_planners_are_compared_at_equal_length(study):
         assert set(sub["reference"]) == {"prmstar", "bitstar"}
         both = sub.dropna(subset=["speedup_lo", "speedup_hi"])
         assert (both["speedup_lo"] <= both["speedup_hi"]).all()
+
+
+def test_the_manifest_records_every_target_file_as_written(study):
+    work, _, _ = study
+    lines = (work / "results" / "difficulty" / "manifest.tsv").read_text().splitlines()
+    assert lines[0] == "path\tbytes\tsha256"
+    rows = [line.split("\t") for line in lines[1:]]
+    assert {r[0] for r in rows} >= {"results/difficulty/summary.md", "results/difficulty/table.csv"}
+    for path, size, digest in rows:
+        data = (work / path).read_bytes()
+        assert int(size) == len(data) > 0
+        assert digest == hashlib.sha256(data).hexdigest()

@@ -1,6 +1,7 @@
 """The MotionBenchMaker study (`snakemake mbm`) on the tiny config's two scenarios."""
 
 import copy
+import hashlib
 
 import numpy as np
 import pandas as pd
@@ -152,3 +153,20 @@ def test_the_pools_are_the_splits_and_every_library_path_is_free_by_fine_samplin
                 n = max(2, int(np.ceil(np.abs(b - a) @ bound / GAP)))
                 Q = a + np.linspace(0.0, 1.0, n + 1)[:, None] * (b - a)
                 assert not collisions_np(model, problem, Q).any(), problem.name
+
+
+def test_the_manifest_records_every_target_file_as_written(study):
+    work, _ = study
+    lines = (work / "results" / "mbm" / "manifest.tsv").read_text().splitlines()
+    assert lines[0] == "path\tbytes\tsha256"
+    rows = [line.split("\t") for line in lines[1:]]
+    assert [r[0] for r in rows] == [
+        "results/motion/settings.md",
+        "results/mbm/table.csv",
+        "results/mbm/summary.md",
+        "results/mbm/mbm.png",
+    ]
+    for path, size, digest in rows:
+        data = (work / path).read_bytes()
+        assert int(size) == len(data) > 0
+        assert digest == hashlib.sha256(data).hexdigest()

@@ -1,5 +1,5 @@
-"""Every rule that runs something has a log, a benchmark file, a thread count and the
-environment, read from the rule files themselves; the rules that run nothing are targets."""
+"""Every rule has a log, a benchmark file, a thread count and the environment, read from
+the rule files themselves; only rule all, the default target, runs nothing."""
 
 import re
 
@@ -33,10 +33,11 @@ def test_the_rule_files_were_read():
 
 
 @pytest.mark.parametrize(("file", "rule", "keys", "block"), RULES, ids=[r[1] for r in RULES])
-def test_a_rule_runs_with_log_and_benchmark_or_is_a_target(file, rule, keys, block):
-    if "output" not in keys:
-        assert keys <= TARGET_KEYS, f"{file}: rule {rule} has no output but declares {keys}"
+def test_every_rule_but_all_runs_with_log_and_benchmark(file, rule, keys, block):
+    if rule == "all":
+        assert keys <= TARGET_KEYS, f"{file}: rule all declares {keys}"
         return
+    assert "output" in keys, f"{file}: rule {rule} has no output"
     assert REQUIRED <= keys, f"{file}: rule {rule} lacks {sorted(REQUIRED - keys)}"
     assert ("script" in keys) != ("shell" in keys), f"{file}: rule {rule}"
     script = re.search(r'^    script:\s*\n\s*"([^"]+)"', block, flags=re.MULTILINE)

@@ -71,11 +71,23 @@ rule difficulty_table:
         "../scripts/difficulty_table.py"
 
 
-# A target, as rule all: `snakemake --cores 2 difficulty` builds these files and the rule
-# itself runs nothing, so it has no log or benchmark.
+# The study's target, `snakemake --cores 2 difficulty`: everything it builds, recorded in a
+# manifest (path, bytes, SHA-256) of the files it names.
 rule difficulty:
     input:
-        difficulty_targets(),
+        files=difficulty_targets(),
+        code=pkg("io"),
+    output:
+        manifest="results/difficulty/manifest.tsv",
+    log:
+        "results/logs/difficulty/manifest.log",
+    benchmark:
+        "results/benchmarks/difficulty/manifest.tsv"
+    conda:
+        ENV_FILE
+    threads: 1
+    script:
+        "../scripts/manifest.py"
 
 
 rule difficulty_online:

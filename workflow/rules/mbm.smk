@@ -69,11 +69,23 @@ rule mbm_table:
         "../scripts/mbm_table.py"
 
 
-# A target, as rule all: `snakemake --cores 2 mbm` builds these files and the rule
-# itself runs nothing, so it has no log or benchmark.
+# The study's target, `snakemake --cores 2 mbm`: everything it builds, recorded in a
+# manifest (path, bytes, SHA-256) of the files it names.
 rule mbm:
     input:
-        mbm_targets(),
+        files=mbm_targets(),
+        code=pkg("io"),
+    output:
+        manifest="results/mbm/manifest.tsv",
+    log:
+        "results/logs/mbm/manifest.log",
+    benchmark:
+        "results/benchmarks/mbm/manifest.tsv"
+    conda:
+        ENV_FILE
+    threads: 1
+    script:
+        "../scripts/manifest.py"
 
 
 rule mbm_online:
