@@ -1,4 +1,9 @@
-"""Shared fixtures: small synthetic datasets and a tiny motion library."""
+"""Shared fixtures: small synthetic datasets and a tiny motion library; and, for a parallel
+session, the compiled kernels warmed before the workers start."""
+
+import subprocess
+import sys
+import time
 
 import numpy as np
 import pytest
@@ -8,6 +13,37 @@ from primsel.motion.planar_arm import PlanarArmDomain, ProblemSampler
 from primsel.motion.planning import plan
 from primsel.motion.problems import Problem
 from primsel.synthetic.datasets import SyntheticSpec, make_synthetic
+from primsel.warmup import WARM_GROUPS
+
+
+def pytest_sessionstart(session):
+    """Before pytest-xdist's workers start (``-n``), fill the kernel cache once
+    (:mod:`primsel.warmup`, one process per group): otherwise both workers and the first
+    jobs of every workflow build compile the same kernels side by side."""
+    config = session.config
+    if hasattr(config, "workerinput") or not getattr(config.option, "numprocesses", None):
+        return
+    t0 = time.monotonic()
+    procs = {
+        group: subprocess.Popen(
+            [sys.executable, "-m", "primsel.warmup", group],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+        )
+        for group in WARM_GROUPS
+    }
+    failed = []
+    for group, proc in procs.items():
+        out, _ = proc.communicate()
+        if proc.returncode != 0:  # the tests compile what is missing, and report real errors
+            failed.append(f"{group}: {out.strip().splitlines()[-1:]}")
+    reporter = config.pluginmanager.get_plugin("terminalreporter")
+    if reporter is not None:
+        reporter.write_line(
+            f"kernel cache warmed in {time.monotonic() - t0:.0f} s ({', '.join(procs)})"
+            + (f"; failed: {failed}" if failed else "")
+        )
 
 
 @pytest.fixture(scope="session")

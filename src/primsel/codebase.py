@@ -88,6 +88,24 @@ def _is_module(name: str) -> bool:
     return True
 
 
+#: The fields of the nodes that hold statements: an import is a statement, so it is found
+#: at any depth by descending these alone, without visiting any expression.
+_STATEMENT_FIELDS = ("body", "orelse", "finalbody", "handlers", "cases")
+
+
+def _import_statements(statements: list[ast.AST]):
+    """Every ``import`` and ``from ... import`` among ``statements`` and the statements they
+    contain (function and class bodies, branches, handlers, ``match`` cases)."""
+    for node in statements:
+        if isinstance(node, ast.Import | ast.ImportFrom):
+            yield node
+            continue
+        for field in _STATEMENT_FIELDS:
+            inner = getattr(node, field, None)
+            if inner:
+                yield from _import_statements(inner)
+
+
 @cache
 def direct_imports(name: str) -> frozenset[str]:
     """Package modules that ``name`` imports anywhere in its source (functions included).
@@ -108,7 +126,7 @@ def direct_imports(name: str) -> frozenset[str]:
     tree = ast.parse(path.read_text(), filename=str(path))
     is_pkg = path.name == "__init__.py"
     found: set[str] = set()
-    for node in ast.walk(tree):
+    for node in _import_statements(tree.body):
         if isinstance(node, ast.Import):
             found.update(a.name for a in node.names if a.name.split(".")[0] == PACKAGE)
         elif isinstance(node, ast.ImportFrom):

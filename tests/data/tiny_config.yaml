@@ -74,7 +74,7 @@ motion:
      race: {mode: adapt_then_repair, top_k: 2, margin: 1.05}}
 # MotionBenchMaker (snakemake mbm; not in the default target): two scenarios, a few problems
 mbm:
-  scenarios: [bookshelf_small, cage]
+  scenarios: [bookshelf_thin, cage]
   split: {library: 40, train: 30}
   pools: {library: 3, library_candidates: 5, train: 6, test: 5}
   edges_per_problem: 3

@@ -11,9 +11,9 @@ The same run is the workflow's determinism check: its jobs run in another order,
 processes and on one thread each (``--max-threads 1``; the local run gives the two-thread
 rule two), and every result file but the measurements equals the local run's.
 
-It builds the targets below, not the whole study: every job under a cluster executor
-re-reads the workflow in its own process, and the stages they need (the synthetic tables,
-the motion study's problems, planning, costs, learners and baselines, the adaptation
+It builds the small study's targets (``SMALL_TARGETS``), not the whole study: every job
+under a cluster executor re-reads the workflow in its own process, and the stages they need
+(the motion study's problems, planning, costs, learners and baselines, the adaptation
 report's two-thread job) are the ones whose outputs could depend on order or threads.
 """
 
@@ -28,6 +28,7 @@ import yaml
 
 from workflow.utils import (
     REPO,
+    SMALL_TARGETS,
     compare_outputs,
     make_workdir,
     motion_dir,
@@ -42,13 +43,7 @@ pytestmark = [pytest.mark.workflow, pytest.mark.xdist_group("small_build")]
 
 TINY = yaml.safe_load((REPO / "tests" / "data" / "tiny_config.yaml").read_text())
 CLUSTER = REPO / "tests" / "workflow" / "cluster"
-#: What the cluster run builds (module docstring).
-TARGETS = (
-    "results/tables/table1_synthetic.csv",
-    "results/tables/table3_motion.csv",
-    "results/tables/table3_baselines.md",
-    "results/motion/adaptation_report.md",
-)
+TARGETS = SMALL_TARGETS
 
 
 def cluster_args(state) -> list[str]:
@@ -74,12 +69,12 @@ def cluster_args(state) -> list[str]:
 def test_cluster_run_equals_the_local_run(small_reference, tmp_path):
     local, env = small_reference  # the local run of the same config
     cfg = small_config(TINY)
-    # Both runs import one private copy of the package, so a concurrent edit of src/ cannot
-    # make them differ; the cluster jobs get it through the environment, as on SLURM.
+    # Both runs import the package named on PYTHONPATH; the cluster jobs get it through the
+    # environment, as on SLURM.
     cluster = make_workdir(_mkdir(tmp_path / "cluster"), copy.deepcopy(cfg))
     (cluster / ".env.json").write_text(json.dumps(env))  # run_snakemake uses it every call
     n_jobs = len(planned_jobs(cluster, *TARGETS))
-    assert n_jobs > 20
+    assert n_jobs > 12
 
     state = cluster / ".cluster"
     t0 = time.monotonic()
@@ -93,20 +88,21 @@ def test_cluster_run_equals_the_local_run(small_reference, tmp_path):
     remote = re.findall(r"^rule (\w+):", log, re.MULTILINE)
     local_rules = re.findall(r"^localrule (\w+):", log, re.MULTILINE)
     assert len(remote) + len(local_rules) == n_jobs, log
-    assert len(submitted) == len(remote) > 20, log
+    assert len(submitted) == len(remote) > 12, log
     assert len(set(submitted)) == len(submitted)
     for jobid in submitted:
         exit_file = state / f"{jobid}.exit"
         assert exit_file.read_text().strip() == "0", (state / f"{jobid}.log").read_text()
         job_log = (state / f"{jobid}.log").read_text()
-        # the job ran the package of the copy in its environment (its log names it)
+        # the job ran the package named in its environment (its log names it)
         assert env["PYTHONPATH"] in job_log
         # on one thread, whatever its rule asks for
         assert "--max-threads 1" in job_log
 
+    # the same targets as the local run: the same files, equal but for the measurements
     built = result_files(cluster)
-    assert len(built) > 40 and all((local / f).exists() for f in built)
-    assert compare_outputs(local, cluster, only=built) > 30
+    assert len(built) > 40 and built == result_files(local)
+    assert compare_outputs(local, cluster) > 30
     # the planning shards, the pool and the library are compared too (none is a measurement):
     # the study plans in the default mode, a vertex budget, so planning is deterministic
     default = yaml.safe_load((REPO / "config.yaml").read_text())["motion"]["planning"]

@@ -41,6 +41,10 @@ def load(path):
 @pytest.fixture(scope="session")
 def point_study(tmp_path_factory):
     cfg = small_config(copy.deepcopy(TINY))
+    # the synthetic half does not depend on the domain: one dataset is enough here
+    syn = cfg["synthetic"]
+    syn["datasets"] = {"noisy": syn["datasets"]["noisy"]}
+    syn["tables"] = {name: ["noisy"] for name in syn["tables"]}
     m = cfg["motion"]
     m["domain"] = "point_disc"
     m["point_disc"] = {"start": START, "goal": GOAL, "sigma": 0.08, "taper": 3}

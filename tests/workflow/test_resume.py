@@ -21,6 +21,7 @@ import yaml
 from workflow.utils import (
     ENGINE_ARGS,
     REPO,
+    SMALL_TARGETS,
     SNAKEMAKE,
     compare_outputs,
     make_workdir,
@@ -34,7 +35,7 @@ pytestmark = [pytest.mark.workflow, pytest.mark.xdist_group("small_build")]
 TINY = yaml.safe_load((REPO / "tests" / "data" / "tiny_config.yaml").read_text())
 # Outputs of the heavy motion jobs (PRM* planning and adaptation-cost shards).
 HEAVY = ("results/motion/plan/", "results/motion/costs/")
-START_TIMEOUT = 300  # s until a heavy job runs; the whole tiny study takes about a minute
+START_TIMEOUT = 300  # s until a heavy job runs; the heavy jobs start within seconds
 
 
 def incomplete_outputs(work: Path) -> set[str]:
@@ -81,8 +82,7 @@ def snapshot(work: Path) -> dict[str, tuple[int, int]]:
 def test_killed_run_resumes_to_the_uninterrupted_outputs(small_reference, tmp_path):
     ref, env = small_reference  # the uninterrupted run of the same config
     cfg = small_config(TINY)
-    # One private copy of the package for all runs: a concurrent edit of src/ can neither
-    # rerun jobs nor change outputs between the runs compared here.
+    # The runs build the reference's targets, with its environment.
     work = make_workdir(_mkdir(tmp_path / "killed"), copy.deepcopy(cfg))
     (work / ".env.json").write_text(json.dumps(env))
 
@@ -90,7 +90,7 @@ def test_killed_run_resumes_to_the_uninterrupted_outputs(small_reference, tmp_pa
     #    runs (its outputs are marked incomplete from the job's start to its end).
     with open(tmp_path / "killed.log", "w") as log:
         proc = subprocess.Popen(
-            [SNAKEMAKE, "--cores", "2", *ENGINE_ARGS],
+            [SNAKEMAKE, "--cores", "2", *ENGINE_ARGS, *SMALL_TARGETS],
             cwd=work,
             env=env,
             stdout=log,
@@ -141,7 +141,7 @@ def test_killed_run_resumes_to_the_uninterrupted_outputs(small_reference, tmp_pa
     # Snakemake does not take incomplete outputs for finished ones: without
     # --rerun-incomplete it refuses to go on and names them.
     left = sorted(f for f in incomplete if (work / f).exists())
-    proc_dry = run_snakemake(work, "--dry-run", check=False)
+    proc_dry = run_snakemake(work, "--dry-run", *SMALL_TARGETS, check=False)
     if left:
         assert proc_dry.returncode != 0
         out = proc_dry.stdout + proc_dry.stderr
@@ -154,10 +154,10 @@ def test_killed_run_resumes_to_the_uninterrupted_outputs(small_reference, tmp_pa
 
     # 3. Resume to the end. A killed Snakemake leaves its lock behind: a plain rerun refuses
     #    to start until `--unlock` removes it.
-    locked = run_snakemake(work, "--rerun-incomplete", check=False)
+    locked = run_snakemake(work, "--rerun-incomplete", *SMALL_TARGETS, check=False)
     assert locked.returncode != 0 and "LockException" in locked.stdout + locked.stderr
     run_snakemake(work, "--unlock")
-    run_snakemake(work, "--rerun-incomplete")
+    run_snakemake(work, "--rerun-incomplete", *SMALL_TARGETS)
     after_resume = snapshot(work)
     assert incomplete_outputs(work) == set()
     for f in incomplete:

@@ -16,6 +16,7 @@ from workflow.utils import (
     make_workdir,
     motion_dir,
     motion_settings,
+    package_copy,
     planned_jobs,
     run_snakemake,
     write_config,
@@ -305,16 +306,15 @@ def test_motion_shard_count_does_not_change_the_costs(built, tmp_path):
             np.testing.assert_array_equal(a[key], b[key])
 
 
-def test_editing_a_learner_module_reruns_exactly_its_jobs(built):
-    """Package code is a declared input: editing lmnn.py reruns the LMNN jobs only."""
-    env = json.loads((built / ".env.json").read_text())
+def test_editing_a_learner_module_reruns_exactly_its_jobs(built, tmp_path):
+    """Package code is a declared input: editing lmnn.py reruns the LMNN jobs only.
+
+    The edit is made in a copy of the package; the build's jobs imported the checkout's.
+    """
+    env = package_copy(tmp_path)
     path = Path(env["PYTHONPATH"]) / "primsel" / "selection" / "lmnn.py"
-    original = path.read_text()
-    path.write_text(original + "\n# an edit\n")
-    try:
-        jobs = planned_jobs(built)
-    finally:
-        path.write_text(original)
+    path.write_text(path.read_text() + "\n# an edit\n")
+    jobs = planned_jobs(built, env=env)
     fits = {w for r, w in jobs if r in ("fit_learner", "motion_fit_learner")}
     # the default target builds every setting but the adaptation-budget sweep's cells and
     # the MotionBenchMaker scenarios (their own target)

@@ -53,10 +53,21 @@ def write_config(workdir: Path, config: dict) -> None:
     (workdir / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
 
 
+def checkout_env() -> dict:
+    """The environment of a run whose jobs import the checkout's package, named on
+    ``PYTHONPATH`` (as a cluster job needs it).
+
+    The session's builds all import the checkout's package: numba keeps its compiled code
+    beside the source files, so one package for all of them compiles every kernel once.
+    """
+    return {**os.environ, "PYTHONPATH": str(REPO / "src")}
+
+
 def package_copy(tmp: Path) -> dict:
     """Copy the package source to ``tmp`` and return an environment that imports it.
 
-    Workflow tests that edit package code edit this copy, never the checkout.
+    Workflow tests that edit package code edit this copy, never the checkout. Its numba
+    cache starts empty: a run that executes compiled code on a copy compiles it again.
     """
     shutil.copytree(REPO / "src", tmp / "src", ignore=shutil.ignore_patterns("__pycache__"))
     return {**os.environ, "PYTHONPATH": str(tmp / "src")}
@@ -81,9 +92,9 @@ def run_snakemake(
     return proc
 
 
-def planned_jobs(workdir: Path, *args: str) -> list[tuple[str, str]]:
-    """(rule, wildcards) of every job a dry run would execute."""
-    proc = run_snakemake(workdir, "--dry-run", *args)
+def planned_jobs(workdir: Path, *args: str, env: dict | None = None) -> list[tuple[str, str]]:
+    """(rule, wildcards) of every job a dry run would execute (in ``env``, if given)."""
+    proc = run_snakemake(workdir, "--dry-run", *args, env=env)
     out = proc.stdout + proc.stderr
     if "Nothing to be done" in out:
         return []
@@ -189,6 +200,17 @@ def compare_outputs(a: Path, b: Path, only: list | None = None) -> int:
             assert da == db, rel
         compared += 1
     return compared
+
+
+#: What the small study's runs build (``small_config``): the motion study's problems,
+#: planning, costs, learners and baselines, and the adaptation report's two-thread job: the
+#: stages whose outputs could depend on the order of jobs or threads. (The synthetic
+#: learners run the same fit as the motion learners here, on other data.)
+SMALL_TARGETS = (
+    "results/tables/table3_motion.csv",
+    "results/tables/table3_baselines.md",
+    "results/motion/adaptation_report.md",
+)
 
 
 def small_config(tiny: dict) -> dict:

@@ -2,29 +2,82 @@
 
 ``LEARNERS`` holds the paper's eight learners (Tables I-III); :mod:`primsel.selection.registry`
 lists them with the selectors that are not from the paper.
+
+The names below are imported on first use (PEP 562): reading the registry, as the
+workflow does when it parses its rules, loads no learner and not SciPy. The imports under
+``TYPE_CHECKING`` are what the names resolve to; type checkers and the workflow's code
+tracking (:mod:`primsel.codebase`, which reads import statements) see them as written.
 """
 
-from primsel.selection.base import (
-    GlobalMetricSelector,
-    LocalMetricSelector,
-    PrimitiveSelector,
-    psd_factor,
-    psd_project,
-)
-from primsel.selection.covariance import (
-    CovarianceLocalSelector,
-    KISSMEGlobalSelector,
-    KISSMELocalSelector,
-)
-from primsel.selection.direct import DirectGlobalSelector
-from primsel.selection.lmnn import LMNNGlobalSelector, LMNNLocalSelector
-from primsel.selection.model_selection import choose
-from primsel.selection.registry import PAPER_LEARNERS, make_selector, selector_class
-from primsel.selection.simple import EuclideanSelector, RandomSelector
+from __future__ import annotations
 
-LEARNERS: dict[str, type[PrimitiveSelector]] = {
-    name: selector_class(name) for name in PAPER_LEARNERS
+import importlib
+from functools import cache
+from typing import TYPE_CHECKING
+
+from primsel.selection.registry import PAPER_LEARNERS, make_selector, selector_class
+
+if TYPE_CHECKING:
+    from primsel.selection.base import (
+        GlobalMetricSelector,
+        LocalMetricSelector,
+        PrimitiveSelector,
+        psd_factor,
+        psd_project,
+    )
+    from primsel.selection.covariance import (
+        CovarianceLocalSelector,
+        KISSMEGlobalSelector,
+        KISSMELocalSelector,
+    )
+    from primsel.selection.direct import DirectGlobalSelector
+    from primsel.selection.lmnn import LMNNGlobalSelector, LMNNLocalSelector
+    from primsel.selection.model_selection import choose
+    from primsel.selection.simple import EuclideanSelector, RandomSelector
+
+#: Each lazily imported name and its module.
+_LAZY = {
+    **dict.fromkeys(
+        (
+            "GlobalMetricSelector",
+            "LocalMetricSelector",
+            "PrimitiveSelector",
+            "psd_factor",
+            "psd_project",
+        ),
+        "primsel.selection.base",
+    ),
+    **dict.fromkeys(
+        ("CovarianceLocalSelector", "KISSMEGlobalSelector", "KISSMELocalSelector"),
+        "primsel.selection.covariance",
+    ),
+    "DirectGlobalSelector": "primsel.selection.direct",
+    "LMNNGlobalSelector": "primsel.selection.lmnn",
+    "LMNNLocalSelector": "primsel.selection.lmnn",
+    "choose": "primsel.selection.model_selection",
+    "EuclideanSelector": "primsel.selection.simple",
+    "RandomSelector": "primsel.selection.simple",
 }
+
+
+@cache
+def _paper_learners() -> dict[str, type[PrimitiveSelector]]:
+    return {name: selector_class(name) for name in PAPER_LEARNERS}
+
+
+def __getattr__(name: str):
+    if name == "LEARNERS":
+        value = _paper_learners()
+    elif name in _LAZY:
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+    else:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    globals()[name] = value  # later lookups do not come here
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})
 
 
 def make_learner(name: str, **params) -> PrimitiveSelector:
@@ -48,10 +101,11 @@ def make_learner(name: str, **params) -> PrimitiveSelector:
     ValueError
         If ``name`` is not one of the paper's learners.
     """
+    learners = _paper_learners()
     try:
-        cls = LEARNERS[name]
+        cls = learners[name]
     except KeyError:
-        raise ValueError(f"unknown learner {name!r}; allowed: {sorted(LEARNERS)}") from None
+        raise ValueError(f"unknown learner {name!r}; allowed: {sorted(learners)}") from None
     return cls(**params)
 
 
@@ -68,6 +122,8 @@ def load_learner(path) -> PrimitiveSelector:
     PrimitiveSelector
         The fitted selector, of the class named in the file.
     """
+    from primsel.selection.base import PrimitiveSelector
+
     return PrimitiveSelector.load(path)
 
 
