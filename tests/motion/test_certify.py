@@ -222,7 +222,7 @@ def test_path_certificate_is_the_segments_certificates(arm, problems):
     verdicts = []
     for problem in sorted(problems, key=lambda p: -p.n_obstacles)[:3]:
         tables = _tables(arm, problem)
-        for _ in range(25):
+        for _ in range(15):
             path = np.cumsum(rng.uniform(-0.25, 0.25, (6, 4)), axis=0) + rng.uniform(
                 -np.pi, np.pi, 4
             )

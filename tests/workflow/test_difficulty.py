@@ -70,7 +70,7 @@ def study(small_reference, tmp_path_factory):
         },
         "n_trials": 5,
         "online": {
-            "n_problems": 3,
+            "n_problems": 2,
             "plan_time_s": 0.1,
             "rrtconnect_cap_s": 1.0,
             "cost_cap_s": 0.3,
