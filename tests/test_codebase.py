@@ -70,3 +70,38 @@ def test_the_stamp_does_not_depend_on_where_the_package_is(package, tmp_path, mo
     monkeypatch.setattr(codebase, "PACKAGE_DIR", moved)
     codebase.direct_imports.cache_clear()
     assert codebase.code_stamp("primsel.a")[1] == text
+
+
+def test_init_parameters_from_the_source_equal_the_signatures_of_the_classes():
+    """Every registered selector: the parameters read from the source are the ones
+    ``inspect.signature`` finds on the imported class (an own ``__init__`` or a base's)."""
+    import inspect
+
+    from primsel.codebase import init_parameters
+    from primsel.selection.registry import SELECTORS, selector_class
+
+    for name, e in SELECTORS.items():
+        cls = selector_class(name)
+        expected = [p for p in inspect.signature(cls.__init__).parameters if p != "self"]
+        assert init_parameters(e.module, e.cls) == expected, name
+
+
+def test_init_parameters_follow_a_single_base_and_leave_the_rest_to_inspect(package):
+    (package / "d.py").write_text(
+        "from primsel.e import Base\n"
+        "class Own:\n    def __init__(self, a, *args, b=1, **kw):\n        pass\n"
+        "class Child(Base):\n    pass\n"
+        "class Two(Base, Own):\n    pass\n"
+        "class Bare:\n    pass\n"
+    )
+    (package / "e.py").write_text("class Base:\n    def __init__(self, x, y=2):\n        pass\n")
+    codebase._module_tree.cache_clear()
+    try:
+        assert codebase.init_parameters("primsel.d", "Own") == ["a", "args", "b", "kw"]
+        assert codebase.init_parameters("primsel.d", "Child") == ["x", "y"]
+        assert codebase.init_parameters("primsel.d", "Base") == ["x", "y"]  # imported there
+        assert codebase.init_parameters("primsel.d", "Two") is None  # the MRO decides
+        assert codebase.init_parameters("primsel.d", "Bare") is None  # object's
+        assert codebase.init_parameters("primsel.d", "Missing") is None
+    finally:
+        codebase._module_tree.cache_clear()

@@ -240,6 +240,72 @@ def write_code_stamp(folder, *names: str) -> str:
     return str(path)
 
 
+@cache
+def _module_tree(name: str) -> ast.Module:
+    path = module_path(name)
+    return ast.parse(path.read_text(), filename=str(path))
+
+
+def _imported_name(module: str, name: str) -> tuple[str, str] | None:
+    """(module, name) that ``name`` refers to in ``module``: a class defined there, or one
+    imported by ``from primsel... import name``; None if it is neither."""
+    tree = _module_tree(module)
+    for node in tree.body:
+        if isinstance(node, ast.ClassDef) and node.name == name:
+            return module, name
+        if isinstance(node, ast.ImportFrom) and not node.level and node.module:
+            for alias in node.names:
+                if (alias.asname or alias.name) == name and _is_module(node.module):
+                    return node.module, alias.name
+    return None
+
+
+def init_parameters(module: str, cls: str) -> list[str] | None:
+    """The parameter names of ``cls.__init__`` without ``self``, read from the source.
+
+    The class's own ``__init__`` or, failing that, its base's, where the class has one base,
+    a class of the package named plainly (``class A(B)``). The
+    workflow checks selector parameters with it when it parses its rules, without importing
+    the selectors (and SciPy and the compiled kernels with them).
+
+    Parameters
+    ----------
+    module : str
+        The dotted module of the class.
+    cls : str
+        The class name.
+
+    Returns
+    -------
+    list of str or None
+        In signature order (positional, ``*args``, keyword-only, ``**kwargs``); None when
+        the source does not settle it (several bases, a base from outside the package, no
+        ``__init__`` up to a class without bases), so the caller must inspect the class.
+    """
+    target = _imported_name(module, cls)
+    if target is None or target[0] != module:
+        return None if target is None else init_parameters(*target)
+    node = next(
+        n for n in _module_tree(module).body if isinstance(n, ast.ClassDef) and n.name == cls
+    )
+    for item in node.body:
+        if isinstance(item, ast.FunctionDef) and item.name == "__init__":
+            a = item.args
+            names = [x.arg for x in (*a.posonlyargs, *a.args)]
+            if a.vararg:
+                names.append(a.vararg.arg)
+            names += [x.arg for x in a.kwonlyargs]
+            if a.kwarg:
+                names.append(a.kwarg.arg)
+            return names[1:]
+    # no __init__ of its own: the one it inherits, followed through a single base only
+    # (with several, the method resolution order is not read from the source)
+    if len(node.bases) != 1 or node.keywords or not isinstance(node.bases[0], ast.Name):
+        return None
+    found = _imported_name(module, node.bases[0].id)
+    return None if found is None else init_parameters(*found)
+
+
 def import_cycles() -> list[list[str]]:
     """Strongly connected groups of more than one module in the package's import graph."""
     graph = {m: sorted(direct_imports(m)) for m in all_modules()}

@@ -12,8 +12,9 @@ import difflib
 import inspect
 import re
 
+from primsel.codebase import init_parameters
 from primsel.motion.domain import ADAPT_KEYS, DEFAULT_DOMAIN
-from primsel.selection.registry import PAPER_LEARNERS, PREDICTORS, selector_class
+from primsel.selection.registry import PAPER_LEARNERS, PREDICTORS, entry, selector_class
 
 
 class ConfigError(ValueError):
@@ -116,8 +117,12 @@ def constructor_params(name: str) -> list[str]:
     list of str
         The parameter names of the class's ``__init__``, in order.
     """
-    sig = inspect.signature(selector_class(name).__init__)
-    return [p for p in sig.parameters if p != "self"]
+    e = entry(name)
+    params = init_parameters(e.module, e.cls)  # from the source: no learner is imported
+    if params is None:
+        sig = inspect.signature(selector_class(name).__init__)
+        params = [p for p in sig.parameters if p != "self"]
+    return params
 
 
 def check_selector_params(key: str, name: str, params: dict | None) -> None:
