@@ -20,9 +20,9 @@ def package(tmp_path, monkeypatch):
     (pkg / "b.py").write_text("X = 1\n")
     (pkg / "c.py").write_text("Y = 2\n")
     monkeypatch.setattr(codebase, "PACKAGE_DIR", pkg)
-    codebase.direct_imports.cache_clear()
+    codebase.clear_caches()
     yield pkg
-    codebase.direct_imports.cache_clear()
+    codebase.clear_caches()
 
 
 def sha(path):
@@ -68,7 +68,7 @@ def test_the_stamp_does_not_depend_on_where_the_package_is(package, tmp_path, mo
     moved.parent.mkdir()
     package.rename(moved)
     monkeypatch.setattr(codebase, "PACKAGE_DIR", moved)
-    codebase.direct_imports.cache_clear()
+    codebase.clear_caches()
     assert codebase.code_stamp("primsel.a")[1] == text
 
 
@@ -95,13 +95,9 @@ def test_init_parameters_follow_a_single_base_and_leave_the_rest_to_inspect(pack
         "class Bare:\n    pass\n"
     )
     (package / "e.py").write_text("class Base:\n    def __init__(self, x, y=2):\n        pass\n")
-    codebase._module_tree.cache_clear()
-    try:
-        assert codebase.init_parameters("primsel.d", "Own") == ["a", "args", "b", "kw"]
-        assert codebase.init_parameters("primsel.d", "Child") == ["x", "y"]
-        assert codebase.init_parameters("primsel.d", "Base") == ["x", "y"]  # imported there
-        assert codebase.init_parameters("primsel.d", "Two") is None  # the MRO decides
-        assert codebase.init_parameters("primsel.d", "Bare") is None  # object's
-        assert codebase.init_parameters("primsel.d", "Missing") is None
-    finally:
-        codebase._module_tree.cache_clear()
+    assert codebase.init_parameters("primsel.d", "Own") == ["a", "args", "b", "kw"]
+    assert codebase.init_parameters("primsel.d", "Child") == ["x", "y"]
+    assert codebase.init_parameters("primsel.d", "Base") == ["x", "y"]  # imported there
+    assert codebase.init_parameters("primsel.d", "Two") is None  # the MRO decides
+    assert codebase.init_parameters("primsel.d", "Bare") is None  # object's
+    assert codebase.init_parameters("primsel.d", "Missing") is None

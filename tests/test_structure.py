@@ -29,12 +29,12 @@ def test_the_cycle_finder_sees_a_cycle_through_a_function_level_import(tmp_path,
     (pkg / "sub" / "b.py").write_text("def f():\n    from primsel.sub.a import x\n")
     (pkg / "c.py").write_text("import primsel.sub.a\n")
     monkeypatch.setattr(codebase, "PACKAGE_DIR", pkg)
-    codebase.direct_imports.cache_clear()
+    codebase.clear_caches()
     try:
         assert codebase.import_cycles() == [["primsel.sub.a", "primsel.sub.b"]]
         assert codebase.closure("primsel.c") == ["primsel.c", "primsel.sub.a", "primsel.sub.b"]
     finally:
-        codebase.direct_imports.cache_clear()
+        codebase.clear_caches()
 
 
 #: The paper's parts: its selectors (with the others, by the registry), its two studies.
@@ -84,7 +84,7 @@ def test_the_layering_check_sees_an_upward_import(tmp_path, monkeypatch):
     (pkg / "online" / "c.py").write_text("from primsel.report import d\n")
     (pkg / "report" / "d.py").write_text("")
     monkeypatch.setattr(codebase, "PACKAGE_DIR", pkg)
-    codebase.direct_imports.cache_clear()
+    codebase.clear_caches()
     try:
         assert _imports_into(PAPER_PARTS, STUDIES + REPORT) == [
             "primsel.selection.b imports ['primsel.online.c']"
@@ -94,7 +94,7 @@ def test_the_layering_check_sees_an_upward_import(tmp_path, monkeypatch):
         ]
         assert _imports_into(STUDIES, REPORT) == ["primsel.online.c imports ['primsel.report.d']"]
     finally:
-        codebase.direct_imports.cache_clear()
+        codebase.clear_caches()
 
 
 @pytest.mark.parametrize("path", sorted((REPO / "workflow" / "scripts").glob("*.py")), ids=str)

@@ -88,6 +88,13 @@ def _is_module(name: str) -> bool:
     return True
 
 
+@cache
+def _module_tree(name: str) -> ast.Module:
+    """The parsed source of package module ``name`` (read once per process)."""
+    path = module_path(name)
+    return ast.parse(path.read_text(), filename=str(path))
+
+
 #: The fields of the nodes that hold statements: an import is a statement, so it is found
 #: at any depth by descending these alone, without visiting any expression.
 _STATEMENT_FIELDS = ("body", "orelse", "finalbody", "handlers", "cases")
@@ -122,11 +129,9 @@ def direct_imports(name: str) -> frozenset[str]:
         ``from primsel.x import y`` the submodule ``primsel.x.y`` if it exists and
         ``primsel.x`` when some imported name is not a submodule.
     """
-    path = module_path(name)
-    tree = ast.parse(path.read_text(), filename=str(path))
-    is_pkg = path.name == "__init__.py"
+    is_pkg = module_path(name).name == "__init__.py"
     found: set[str] = set()
-    for node in _import_statements(tree.body):
+    for node in _import_statements(_module_tree(name).body):
         if isinstance(node, ast.Import):
             found.update(a.name for a in node.names if a.name.split(".")[0] == PACKAGE)
         elif isinstance(node, ast.ImportFrom):
@@ -240,12 +245,6 @@ def write_code_stamp(folder, *names: str) -> str:
     return str(path)
 
 
-@cache
-def _module_tree(name: str) -> ast.Module:
-    path = module_path(name)
-    return ast.parse(path.read_text(), filename=str(path))
-
-
 def _imported_name(module: str, name: str) -> tuple[str, str] | None:
     """(module, name) that ``name`` refers to in ``module``: a class defined there, or one
     imported by ``from primsel... import name``; None if it is neither."""
@@ -264,9 +263,9 @@ def init_parameters(module: str, cls: str) -> list[str] | None:
     """The parameter names of ``cls.__init__`` without ``self``, read from the source.
 
     The class's own ``__init__`` or, failing that, its base's, where the class has one base,
-    a class of the package named plainly (``class A(B)``). The
-    workflow checks selector parameters with it when it parses its rules, without importing
-    the selectors (and SciPy and the compiled kernels with them).
+    a class of the package named plainly (``class A(B)``). The workflow checks selector
+    parameters with it when it parses its rules, without importing the selectors (and SciPy
+    and the compiled kernels with them).
 
     Parameters
     ----------
@@ -304,6 +303,12 @@ def init_parameters(module: str, cls: str) -> list[str] | None:
         return None
     found = _imported_name(module, node.bases[0].id)
     return None if found is None else init_parameters(*found)
+
+
+def clear_caches() -> None:
+    """Forget the parsed sources and import sets, for a process whose sources changed."""
+    _module_tree.cache_clear()
+    direct_imports.cache_clear()
 
 
 def import_cycles() -> list[list[str]]:

@@ -61,7 +61,7 @@ def warm_domain(motion_cfg: Mapping, n_problems: int = 2) -> float:
     float
         Wall time taken, s.
     """
-    from primsel.motion.domain import DISC_DOMAINS, domain_config, make_domain
+    from primsel.motion.domain import COUNT_DOMAINS, DISC_DOMAINS, domain_config, make_domain
     from primsel.motion.planning import plan
     from primsel.selection.collision_count import FullScanSelector
 
@@ -104,7 +104,7 @@ def warm_domain(motion_cfg: Mapping, n_problems: int = 2) -> float:
         trial=0,
         params=params,
     )
-    if cfg["domain"] == "planar_arm" or hasattr(domain, "invalid_state_counter"):
+    if cfg["domain"] in COUNT_DOMAINS:
         FullScanSelector(resolution=params.resolution).select_problems(paths, problems, domain)
     return time.perf_counter() - t0
 

@@ -200,3 +200,19 @@ def test_missing_edges_are_tolerated(noisy_small):
     for name in sorted(LEARNERS):
         sel = make_learner(name, **_fast_params(name)).fit(d["primitives"], d["train_X"], C)
         assert np.isfinite(sel.distances(d["test_X"])).all(), name
+
+
+def test_every_public_name_of_the_package_resolves_to_its_modules_object():
+    """The package's names are imported on first use: each one in ``__all__`` resolves,
+    and each lazily imported one is the object of its own module."""
+    import importlib
+
+    import primsel.selection as package
+
+    for name in package.__all__:
+        value = getattr(package, name)
+        module = package._LAZY.get(name)
+        if module is not None:
+            assert value is getattr(importlib.import_module(module), name), name
+    assert set(package._LAZY) <= set(package.__all__)
+    assert package.LEARNERS == {n: package.selector_class(n) for n in package.PAPER_LEARNERS}

@@ -43,7 +43,6 @@ pytestmark = [pytest.mark.workflow, pytest.mark.xdist_group("small_build")]
 
 TINY = yaml.safe_load((REPO / "tests" / "data" / "tiny_config.yaml").read_text())
 CLUSTER = REPO / "tests" / "workflow" / "cluster"
-TARGETS = SMALL_TARGETS
 
 
 def cluster_args(state) -> list[str]:
@@ -73,12 +72,12 @@ def test_cluster_run_equals_the_local_run(small_reference, tmp_path):
     # environment, as on SLURM.
     cluster = make_workdir(_mkdir(tmp_path / "cluster"), copy.deepcopy(cfg))
     (cluster / ".env.json").write_text(json.dumps(env))  # run_snakemake uses it every call
-    n_jobs = len(planned_jobs(cluster, *TARGETS))
+    n_jobs = len(planned_jobs(cluster, *SMALL_TARGETS))
     assert n_jobs > 12
 
     state = cluster / ".cluster"
     t0 = time.monotonic()
-    proc = run_snakemake(cluster, *cluster_args(state), *TARGETS)
+    proc = run_snakemake(cluster, *cluster_args(state), *SMALL_TARGETS)
     print(f"cluster-generic run: {time.monotonic() - t0:.0f} s, {n_jobs} jobs")
 
     # Every job but the local ones (the target rule `all`) went through the submit script,
@@ -112,7 +111,7 @@ def test_cluster_run_equals_the_local_run(small_reference, tmp_path):
         *(motion_dir(local, stage="library") / n for n in ("pool.npz", "library.npz")),
     ]
     assert compare_outputs(local, cluster, only=[p.relative_to(local) for p in motion]) == 3
-    assert planned_jobs(cluster, *TARGETS) == []
+    assert planned_jobs(cluster, *SMALL_TARGETS) == []
 
 
 def _mkdir(path):
